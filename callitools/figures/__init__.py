@@ -1,0 +1,52 @@
+"""The thesis figures, regenerated from the package (``callitools figures``).
+
+Each chapter module holds ``FIGURES``: a dict from a file stem (``"fig2_2_bic"``)
+to a function that takes no argument and returns a matplotlib ``Figure``. The
+notebooks and tests call the same functions.
+"""
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
+
+CHAPTERS = ("ch2", "ch3", "ch4", "ch5")
+
+
+def registry() -> dict[str, Callable[[], Any]]:
+    """All figure functions, by name, in chapter order."""
+    out: dict[str, Callable[[], Any]] = {}
+    for chapter in CHAPTERS:
+        module = importlib.import_module(f"{__name__}.{chapter}")
+        out.update(module.FIGURES)
+    return out
+
+
+def generate(out_dir: str | Path = "figures", names: Iterable[str] | None = None, *, dpi: int = 110,
+             progress: Callable[[str], None] | None = None) -> list[Path]:
+    """Render figures to ``out_dir/<name>.png`` and return the paths written."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..errors import InputError
+
+    figs = registry()
+    wanted = list(figs) if names is None else list(names)
+    unknown = [n for n in wanted if n not in figs]
+    if unknown:
+        raise InputError(f"unknown figure(s) {', '.join(unknown)}; known: {', '.join(figs)}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name in wanted:
+        if progress:
+            progress(name)
+        fig = figs[name]()
+        path = out / f"{name}.png"
+        fig.savefig(path, dpi=dpi, bbox_inches="tight")
+        plt.close(fig)
+        written.append(path)
+    return written
