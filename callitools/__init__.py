@@ -33,7 +33,8 @@ __version__ = "0.1.0"
 
 _SUBMODULES = {
     "gmm", "gmr", "dmp", "rl", "image", "axes", "agent", "strokes", "extract",
-    "strokegraph", "order", "brush", "reproduce", "robot", "viewer", "figures", "errors",
+    "strokegraph", "order", "thesis", "samples", "reward", "brush", "reproduce", "robot", "viewer",
+    "figures", "errors",
 }
 _ATTRIBUTES = {
     "GaussianMixture": "gmm",

@@ -11,7 +11,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-CHAPTERS = ("ch2", "ch3", "ch4", "ch5")
+CHAPTERS = ("ch2", "ch3_image", "ch3", "ch3_default", "ch4", "ch5", "ch5_robot")
 
 
 def registry() -> dict[str, Callable[[], Any]]:
