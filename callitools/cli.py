@@ -27,20 +27,110 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------- extract (chapter 3)
 def _cmd_extract(args: argparse.Namespace) -> int:
-    raise NotImplementedError("extract")
+    import json
+
+    from ._io import check_new_file
+    from .extract import extract
+
+    json_path = check_new_file(args.json, force=args.force) if args.json else None
+    plot_path = check_new_file(args.plot, force=args.force) if args.plot else None
+    res = extract(args.image, method=args.method, random_state=args.seed)
+    lengths = ", ".join(f"{s.length:.0f}" for s in res.strokes)
+    print(f"{args.image}: {len(res.strokes)} strokes ({args.method} method), lengths in px: {lengths}")
+    if json_path is not None:
+        doc = {"image": str(args.image), "shape": list(res.character.shape), "method": args.method,
+               "seed": args.seed, "strokes": [s.to_dict() for s in res.strokes]}
+        json_path.write_text(json.dumps(doc) + "\n")
+        print(f"wrote {json_path}")
+    if plot_path is not None:
+        from .strokes import save_strokes_plot
+
+        save_strokes_plot(res.strokes, res.character, plot_path, title=f"{args.image} ({args.method})")
+        print(f"wrote {plot_path}")
+    return 0
 
 
 # ---------------------------------------------------------------- demo / draw / learn (chapters 4-5)
+def _progress_bar(label: str):
+    """A one-line text progress bar on stderr for :func:`callitools.reproduce.reproduce`."""
+
+    def show(it: int, total: int, reward: float) -> None:
+        done = int(round(20 * it / max(total, 1)))
+        end = "\n" if it >= total else ""
+        print(f"\r  {label} [{'#' * done}{'.' * (20 - done)}] {it}/{total}  correlation {reward:.4f}",
+              end=end, file=sys.stderr, flush=True)
+
+    return show
+
+
+def _reproduce_and_report(image, out_dir, args: argparse.Namespace, label: str) -> int:
+    """Shared by demo and learn: extract, redraw, learn with a progress bar, write the report."""
+    import time
+
+    from ._io import prepare_output_dir
+    from .errors import CallitoolsError
+    from .reproduce import reproduce, write_report
+
+    if args.iterations < 0:
+        raise ValueError(f"--iterations must be >= 0, got {args.iterations}")
+    out = prepare_output_dir(out_dir, force=args.force)
+    t0 = time.perf_counter()
+    _progress(f"callitools: {label}: extracting strokes, drawing with the {args.brush} brush, "
+              f"learning for {args.iterations} iterations")
+    try:
+        rep = reproduce(image, iterations=args.iterations, seed=args.seed, brush=args.brush,
+                        progress=_progress_bar("learning"))
+        written = write_report(rep, out, note=lambda m: _progress(f"  note: {m}"))
+    except (CallitoolsError, ValueError, OSError):
+        raise
+    except Exception as exc:  # one line for the user, never a traceback
+        raise CallitoolsError(f"{label} failed: {exc.__class__.__name__}: {exc}") from exc
+    b, a = rep.before, rep.after
+    print(f"{len(rep.strokes)} strokes; correlation {b['correlation']:.3f} -> {a['correlation']:.3f}, "
+          f"IoU {b['iou']:.3f} -> {a['iou']:.3f} after {args.iterations} iterations "
+          f"({time.perf_counter() - t0:.1f} s)")
+    print(f"wrote {len(written)} files to {out}/:")
+    for path in written:
+        print(f"  {path}")
+    return 0
+
+
 def _cmd_demo(args: argparse.Namespace) -> int:
-    raise NotImplementedError("demo")
+    from .samples import DEFAULT_SAMPLE, load_sample
+
+    args.brush = getattr(args, "brush", "droplet")
+    return _reproduce_and_report(load_sample(DEFAULT_SAMPLE), args.out, args, f"demo on {DEFAULT_SAMPLE}")
 
 
 def _cmd_draw(args: argparse.Namespace) -> int:
-    raise NotImplementedError("draw")
+    from pathlib import Path
+
+    from ._io import check_new_file
+    from .errors import CallitoolsError
+    from .reproduce import reproduce, save_image
+
+    out = Path(args.out) if args.out else Path(args.image).with_name(Path(args.image).stem + "-drawn.png")
+    check_new_file(out, force=args.force)
+    try:
+        rep = reproduce(args.image, iterations=0, seed=args.seed, brush=args.brush)
+    except (CallitoolsError, ValueError, OSError):
+        raise
+    except Exception as exc:
+        raise CallitoolsError(f"drawing {args.image} failed: {exc.__class__.__name__}: {exc}") from exc
+    save_image(rep.rendered, out)
+    print(f"{len(rep.strokes)} strokes drawn with the {rep.brush} brush; correlation {rep.after['correlation']:.3f}, "
+          f"IoU {rep.after['iou']:.3f}")
+    print(f"wrote {out}")
+    return 0
 
 
 def _cmd_learn(args: argparse.Namespace) -> int:
-    raise NotImplementedError("learn")
+    from pathlib import Path
+
+    out = args.out or str(Path(args.image).with_name(Path(args.image).stem + "-learned"))
+    if not Path(args.image).is_file():
+        raise ValueError(f"no such image file: {args.image}")
+    return _reproduce_and_report(args.image, out, args, f"learn on {args.image}")
 
 
 # ---------------------------------------------------------------- animate (robot, chapter 5)

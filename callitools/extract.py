@@ -9,6 +9,7 @@ It also satisfies the strokebench contract
 """
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -29,19 +30,62 @@ class Extraction:
     details: dict[str, Any] = field(default_factory=dict)
 
 
-def extract(image: Any, *, method: str = "default", random_state: int | None = 0, **params: Any) -> Extraction:
-    """Extract strokes and keep the intermediate results (for teaching and plots)."""
-    if method not in METHODS:
-        raise InputError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
-    character = image if isinstance(image, CharacterImage) else load_character(image)
+def _method_function(method: str):
     if method == "thesis":
         from .thesis import extract_thesis
 
-        strokes, details = extract_thesis(character, random_state=random_state, **params)
-    else:
-        from .strokegraph import extract_default
+        return extract_thesis
+    from .strokegraph import extract_default
 
-        strokes, details = extract_default(character, random_state=random_state, **params)
+    return extract_default
+
+
+def _check_params(fn: Any, method: str, params: dict[str, Any]) -> None:
+    """Refuse keyword parameters the method does not take, naming the valid ones.
+
+    A method function that takes ``**kwargs`` checks them itself (and raises
+    :class:`InputError`); one with an explicit signature is checked here.
+    """
+    if not params:
+        return
+    sig = inspect.signature(fn)
+    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in sig.parameters.values()):
+        return
+    valid = [n for n, p in sig.parameters.items()
+             if p.kind in (inspect.Parameter.KEYWORD_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+             and n not in ("character", "random_state")]
+    unknown = sorted(set(params) - set(valid))
+    if unknown:
+        raise InputError(f"unknown parameter(s) {', '.join(unknown)} for method {method!r}: "
+                         f"valid names are {', '.join(valid) or '(none)'}")
+
+
+def extract(image: Any, *, method: str = "default", random_state: int | None = 0, **params: Any) -> Extraction:
+    """Extract strokes and keep the intermediate results (for teaching and plots).
+
+    Parameters
+    ----------
+    image : path, PIL image, ndarray or CharacterImage
+    method : {"default", "thesis"}
+    random_state : int or None
+    **params
+        Parameters of the method (see :func:`callitools.thesis.extract_thesis`
+        and :func:`callitools.strokegraph.extract_default`); an unknown name
+        raises :class:`InputError` listing the valid ones.
+
+    Returns
+    -------
+    Extraction
+        ``strokes`` (writing order for "default", the agent's discovery order
+        for "thesis"), the loaded ``character``, the ``method`` and the
+        method's ``details`` (intermediate results, e.g. the agent's trace).
+    """
+    if method not in METHODS:
+        raise InputError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
+    fn = _method_function(method)
+    _check_params(fn, method, params)
+    character = image if isinstance(image, CharacterImage) else load_character(image)
+    strokes, details = fn(character, random_state=random_state, **params)
     return Extraction(strokes=strokes, character=character, method=method, details=details)
 
 

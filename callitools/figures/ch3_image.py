@@ -1,4 +1,203 @@
-"""Figures of thesis chapter 3_image (ch3_image)."""
+"""Figures of thesis sections 3.1 and 3.2 (Figs. 3.1-3.3): thinning and image to data points.
+
+Why thin (section 3.1): a Gaussian mixture fitted to *every* ink pixel models
+the thickness of the strokes too; with the high number of components the
+thesis starts from (section 3.3), some components then lie side by side across
+a stroke -- the "parallel overlapping Gaussian components" of Fig. 3.1, which
+the end-point search cannot turn into strokes. On the skeleton (Fig. 3.2) every
+component is a thin segment along a stroke, and there are ~15 times fewer points.
+
+The character is the bundled 가, as in the chapter-3 figures of
+:mod:`callitools.figures.ch3`.
+"""
 from __future__ import annotations
 
-FIGURES: dict = {}
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+SAMPLE = "가"
+#: The "fixed high number of components" the thesis starts BIC from (section 3.3).
+WHY_THIN_COMPONENTS = 30
+WHY_THIN_SEED = 2
+
+
+def parallel_pairs(means: ArrayLike, covariances: ArrayLike, *, max_angle_deg: float = 20.0,
+                   min_elongation: float = 1.5) -> list[tuple[int, int]]:
+    """Pairs of mixture components lying side by side across a stroke (thesis Fig. 3.1).
+
+    Two elongated components (major/minor standard deviation at least
+    ``min_elongation``) are *parallel* when their major axes differ by less than
+    ``max_angle_deg``, they overlap along that direction (the means are closer
+    along it than the sum of the major standard deviations), and they are
+    offset across it by more than half and less than twice the sum of their
+    minor standard deviations (beside each other, and touching).
+
+    Parameters
+    ----------
+    means : array_like, shape (K, 2)
+    covariances : array_like, shape (K, 2, 2)
+
+    Returns
+    -------
+    list of (i, j)
+        Index pairs, ``i < j``.
+    """
+    mu = np.asarray(means, dtype=float)
+    vals, vecs = np.linalg.eigh(np.asarray(covariances, dtype=float))
+    minor, major = np.sqrt(np.maximum(vals[:, 0], 1e-12)), np.sqrt(vals[:, 1])
+    direction = vecs[:, :, 1]
+    cos_max = np.cos(np.radians(max_angle_deg))
+    pairs = []
+    for i in range(len(mu)):
+        for j in range(i + 1, len(mu)):
+            if min(major[i] / minor[i], major[j] / minor[j]) < min_elongation:
+                continue
+            if abs(direction[i] @ direction[j]) < cos_max:
+                continue
+            u = direction[i] * np.sign(direction[i] @ direction[j]) + direction[j]
+            u /= np.linalg.norm(u)
+            d = mu[j] - mu[i]
+            along, across = abs(d @ u), abs(d[0] * u[1] - d[1] * u[0])
+            width = minor[i] + minor[j]
+            if along < major[i] + major[j] and 0.5 * width < across < 2.0 * width:
+                pairs.append((i, j))
+    return pairs
+
+
+def plot_mixture(means: ArrayLike, covariances: ArrayLike, ax: Any = None, *, n_sigma: float = 2.0,
+                 color: str = "tab:blue", highlight: set[int] | None = None, highlight_color: str = "tab:red",
+                 lw: float = 1.0) -> list[Any]:
+    """Draw the ``n_sigma`` ellipse of every 2-D component; ``highlight`` indices in another colour.
+
+    Returns the list of drawn lines.
+    """
+    from .._plot import get_ax
+
+    ax = get_ax(ax)
+    highlight = highlight or set()
+    theta = np.linspace(0.0, 2.0 * np.pi, 64)
+    circle = np.stack([np.cos(theta), np.sin(theta)])
+    lines = []
+    for k, (m, c) in enumerate(zip(np.asarray(means, float), np.asarray(covariances, float))):
+        vals, vecs = np.linalg.eigh(c)
+        pts = (vecs @ (n_sigma * np.sqrt(np.maximum(vals, 0.0))[:, None] * circle)).T + m
+        hot = k in highlight
+        (line,) = ax.plot(pts[:, 0], pts[:, 1], color=highlight_color if hot else color, lw=2 * lw if hot else lw)
+        lines.append(line)
+    return lines
+
+
+@lru_cache(maxsize=2)
+def why_thin(name: str = SAMPLE, n_components: int = WHY_THIN_COMPONENTS, seed: int = WHY_THIN_SEED) -> dict:
+    """Fit the same mixture to the unthinned ink and to the skeleton of a sample.
+
+    Returns
+    -------
+    dict
+        ``character``; ``ink`` and ``skeleton``: each a dict with ``points``,
+        ``gmm`` and ``parallel`` (the pairs of :func:`parallel_pairs`).
+    """
+    from ..gmm import GaussianMixture
+    from ..samples import load_sample
+
+    char = load_sample(name)
+    out: dict[str, Any] = {"character": char}
+    for key, pts in (("ink", char.ink_points), ("skeleton", char.points)):
+        gmm = GaussianMixture(n_components, random_state=seed).fit(pts)
+        out[key] = {"points": pts, "gmm": gmm, "parallel": parallel_pairs(gmm.means_, gmm.covariances_)}
+    return out
+
+
+def _figure(ncols: int = 1, size: float = 3.6) -> tuple[Any, list[Any]]:
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(size * ncols, size), layout="constrained")
+    return fig, [fig.add_subplot(1, ncols, i + 1) for i in range(ncols)]
+
+
+def _mixture_panel(ax: Any, part: dict, shape: tuple[int, int], title: str) -> None:
+    from .._plot import image_axes
+    from ..image import plot_points
+
+    gmm = part["gmm"]
+    hot = {k for pair in part["parallel"] for k in pair}
+    plot_points(part["points"], ax=ax, shape=shape, s=1.0, color="0.6")
+    plot_mixture(gmm.means_, gmm.covariances_, ax=ax, highlight=hot)
+    image_axes(ax, shape)
+    ax.set_title(f"{title}\n{len(part['points'])} points, K = {gmm.n_components}, "
+                 f"{len(part['parallel'])} parallel pairs", fontsize=9)
+    ax.set_xticks([])
+    ax.set_yticks([])
+
+
+def fig3_1_unthinned_gmm() -> Any:
+    """Fig. 3.1: a mixture on the unthinned ink: parallel overlapping components (red)."""
+    res = why_thin()
+    fig, (ax,) = _figure(1, 4.2)
+    _mixture_panel(ax, res["ink"], res["character"].shape, "GMM on every ink pixel")
+    return fig
+
+
+def fig3_2_thinned_gmm() -> Any:
+    """Fig. 3.2: the same mixture on the thinned character: no parallel components."""
+    res = why_thin()
+    fig, (ax,) = _figure(1, 4.2)
+    _mixture_panel(ax, res["skeleton"], res["character"].shape, "GMM on the skeleton")
+    return fig
+
+
+def fig3_3_data_points() -> Any:
+    """Fig. 3.3: the input image, its thinned version, and the data points (Algorithm 1)."""
+    from ..image import plot_image, plot_points, plot_skeleton
+    from ..samples import load_sample
+
+    char = load_sample(SAMPLE)
+    fig, axs = _figure(3)
+    plot_image(char, ax=axs[0])
+    axs[0].set_title("input image", fontsize=9)
+    plot_skeleton(char, ax=axs[1])
+    axs[1].set_title("thinned (section 3.1)", fontsize=9)
+    plot_points(char, ax=axs[2], s=2.0)
+    axs[2].set_title(f"{len(char.points)} data points (Algorithm 1)", fontsize=9)
+    for ax in axs:
+        ax.set_xticks([])
+        ax.set_yticks([])
+    return fig
+
+
+def fig3_0_image_pipeline() -> Any:
+    """The image stage at a glance: gray image, Otsu ink mask, skeleton, thickness map (section 4.1)."""
+    from ..image import plot_image, plot_ink, plot_skeleton, plot_thickness
+    from ..samples import load_sample
+
+    char = load_sample(SAMPLE)
+    fig, axs = _figure(4, 3.0)
+    plot_image(char, ax=axs[0])
+    axs[0].set_title("gray", fontsize=9)
+    plot_ink(char, ax=axs[1])
+    axs[1].set_title(f"ink (Otsu threshold {char.threshold:.2f})", fontsize=9)
+    plot_skeleton(char, ax=axs[2])
+    axs[2].set_title("skeleton", fontsize=9)
+    im = plot_thickness(char, ax=axs[3])
+    fig.colorbar(im, ax=axs[3], shrink=0.7, label="ink radius (px)")
+    axs[3].set_title("thickness map", fontsize=9)
+    for ax in axs:
+        ax.set_xticks([])
+        ax.set_yticks([])
+    return fig
+
+
+def component_widths(gmm: Any) -> NDArray[np.float64]:
+    """Minor standard deviation of each 2-D component (px): how much stroke *thickness* it models."""
+    return np.sqrt(np.linalg.eigvalsh(np.asarray(gmm.covariances_))[:, 0])
+
+
+FIGURES: dict = {
+    "fig3_0_image_pipeline": fig3_0_image_pipeline,
+    "fig3_1_unthinned_gmm": fig3_1_unthinned_gmm,
+    "fig3_2_thinned_gmm": fig3_2_thinned_gmm,
+    "fig3_3_data_points": fig3_3_data_points,
+}

@@ -1,4 +1,51 @@
-"""Figures of thesis chapter 4."""
+"""Figures of thesis chapter 4: the thickness circles (Fig. 4.1) and the droplet drawing (Fig. 4.2)."""
 from __future__ import annotations
 
-FIGURES: dict = {}
+from typing import Any
+
+
+def _demo_extraction() -> Any:
+    from ..extract import extract
+    from ..samples import DEFAULT_SAMPLE, load_sample
+
+    return extract(load_sample(DEFAULT_SAMPLE), method="default", random_state=0)
+
+
+def fig4_1_thickness() -> Any:
+    """Fig. 4.1: circles of the ink radius centred on sub-sampled stroke points."""
+    import matplotlib.pyplot as plt
+
+    from ..thickness import plot_thickness
+
+    ex = _demo_extraction()
+    fig, ax = plt.subplots(figsize=(5, 5))
+    plot_thickness(ex.character, ex.strokes, ax=ax)
+    ax.set_title("Fig. 4.1: thickness of the strokes by circles\n(radius = distance transform at each sample)")
+    return fig
+
+
+def fig4_2_droplet_drawing() -> Any:
+    """Fig. 4.2: the character drawn with the droplet brush from its strokes (before learning)."""
+    import matplotlib.pyplot as plt
+
+    from ..brush import render
+    from ..thickness import with_thickness
+
+    ex = _demo_extraction()
+    strokes = with_thickness(ex.strokes, ex.character.thickness)
+    fig, axes = plt.subplots(1, 2, figsize=(8, 4.2))
+    axes[0].imshow(ex.character.gray, cmap="gray", vmin=0, vmax=1)
+    axes[0].set_title("original")
+    axes[1].imshow(render(strokes, ex.character.shape, brush="droplet"), cmap="gray", vmin=0, vmax=255)
+    axes[1].set_title("drawn with the droplet model")
+    for ax in axes:
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle("Fig. 4.2: calligraphy letter drawn using the drop model")
+    return fig
+
+
+FIGURES: dict = {
+    "fig4_1_thickness": fig4_1_thickness,
+    "fig4_2_droplet_drawing": fig4_2_droplet_drawing,
+}

@@ -1,0 +1,424 @@
+"""Brush models and rendering strokes to an image (thesis chapter 5, Fig. 4.2).
+
+The thesis draws its strokes in simulation with a paint brush "modeled as a
+droplet" (chapter 5)::
+
+    x = r (1 - cos 2 pi t) sin 2 pi t,     y = r cos 2 pi t,     0 <= t <= 1
+
+The droplet's axis (its y) lies along the direction of motion, its tip trailing
+like the hairs of a brush pulled across the paper, and ``r`` follows the ink
+width of the stroke (section 4.1). The footprint is stamped densely along the
+stroke; the union of the stamps is the drawn stroke.
+
+Every brush here is *star-shaped* around its centre, so it is fully described
+by its boundary radius ``rho(phi) * r`` at each angle ``phi`` of its own frame
+(u along the motion, v to the left of it). That gives one vectorized renderer
+for all of them: a pixel near a stamp is ink when its distance to the stamp
+centre is below the boundary radius in its direction (no loop over pixels; the
+only Python loop is over the few distinct stamp sizes).
+
+Brushes
+-------
+``Droplet(shape=1.0)``
+    The thesis droplet; ``shape`` blends a circle (0) into the droplet (1).
+``Round()``
+    A round footprint whose diameter is the stroke width: the width plays the
+    role of brush pressure.
+``Ellipse(aspect=2.0)``
+    An ellipse stretched ``aspect`` times along the motion.
+
+Every brush takes ``rotation`` (radians, added to the heading) so a notebook
+slider can turn it off the direction of motion.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .errors import InputError
+from .strokes import Stroke
+
+_LUT_SIZE = 720
+
+
+@dataclass(frozen=True)
+class RenderParams:
+    """Defaults of the renderer.
+
+    Attributes
+    ----------
+    spacing_fraction : float
+        Distance between two stamps as a fraction of the stamp's half-width ``r``.
+    min_spacing, max_spacing : float
+        Bounds of that distance, pixels.
+    """
+
+    spacing_fraction: float = 0.3
+    min_spacing: float = 0.5
+    max_spacing: float = 2.0
+
+
+RENDER = RenderParams()
+
+
+class Brush:
+    """A star-shaped brush footprint, scaled by ``r`` and turned along the motion.
+
+    Subclasses define :meth:`outline_unit`, the closed boundary for ``r = 1`` in
+    the brush frame (column 0 = u along the motion, column 1 = v to the left).
+    """
+
+    name = "brush"
+    rotation: float = 0.0
+
+    def outline_unit(self, n: int = 256) -> NDArray[np.float64]:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    # -- derived geometry (computed once per brush) ---------------------------------------
+    @cached_property
+    def _lut(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        pts = self.outline_unit(4096)
+        phi = np.arctan2(pts[:, 1], pts[:, 0])
+        rho = np.hypot(pts[:, 0], pts[:, 1])
+        grid = np.linspace(-np.pi, np.pi, _LUT_SIZE + 1)
+        order = np.argsort(phi)
+        # the largest radius per angle bin: exact for star-shaped outlines, safe for the cusp
+        table = np.interp(grid, phi[order], rho[order], period=2 * np.pi)
+        bins = np.clip(((phi + np.pi) / (2 * np.pi) * _LUT_SIZE).round().astype(int), 0, _LUT_SIZE)
+        np.maximum.at(table, bins, rho)
+        table[0] = table[-1] = max(table[0], table[-1])
+        return grid, table
+
+    def radius(self, phi: ArrayLike) -> NDArray[np.float64]:
+        """Boundary radius (for ``r = 1``) at angles ``phi`` (radians, any range) of the brush frame.
+
+        Looked up in a table of 720 angles (half a degree), the nearest entry.
+        """
+        table = self._lut[1]
+        k = np.rint((np.asarray(phi) / (2 * np.pi) + 0.5) * _LUT_SIZE).astype(np.intp) % _LUT_SIZE
+        return table[k]
+
+    @cached_property
+    def extent(self) -> float:
+        """Largest boundary radius for ``r = 1`` (bounding box of a stamp)."""
+        return float(self._lut[1].max())
+
+    @cached_property
+    def across(self) -> float:
+        """Full width of the footprint across the motion, for ``r = 1``."""
+        pts = self.outline_unit(4096)
+        c, s = np.cos(self.rotation), np.sin(self.rotation)
+        v = pts[:, 0] * s + pts[:, 1] * c  # the v-coordinate after turning by `rotation`
+        return float(v.max() - v.min())
+
+    def r_for_width(self, width: ArrayLike) -> NDArray[np.float64]:
+        """Brush size ``r`` that leaves a trace ``width`` pixels wide (section 4.1)."""
+        return np.asarray(width, dtype=float) / self.across
+
+    def outline(self, center: ArrayLike = (0.0, 0.0), r: float = 1.0, heading: float = 0.0,
+                n: int = 256) -> NDArray[np.float64]:
+        """Footprint boundary in image ``[x, y]`` for a stamp at ``center`` moving at ``heading``.
+
+        Returns
+        -------
+        ndarray, shape (n, 2)
+        """
+        pts = self.outline_unit(n) * r
+        a = heading + self.rotation
+        c, s = np.cos(a), np.sin(a)
+        rot = np.array([[c, -s], [s, c]])
+        return pts @ rot.T + np.asarray(center, dtype=float)
+
+
+@dataclass(frozen=True)
+class Droplet(Brush):
+    """The thesis droplet (chapter 5), tip trailing the motion.
+
+    ``x = r (1 - cos 2 pi t) sin 2 pi t``, ``y = r cos 2 pi t``. With
+    ``shape = s`` the factor ``(1 - cos 2 pi t)`` becomes ``(1 - s) + s (1 - cos 2 pi t)``:
+    ``s = 1`` is the thesis formula, ``s = 0`` a circle of radius ``r``.
+    The thesis y-axis (towards the tip) points against the motion.
+    """
+
+    shape: float = 1.0
+    rotation: float = 0.0
+    name = "droplet"
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.shape <= 1.0:
+            raise InputError(f"Droplet shape must lie in [0, 1] (0 = circle, 1 = thesis droplet), got {self.shape}")
+
+    def outline_unit(self, n: int = 256) -> NDArray[np.float64]:
+        x, y = droplet_xy(np.linspace(0.0, 1.0, n, endpoint=False), 1.0, shape=self.shape)
+        return np.column_stack([-y, x])  # u (motion) = -y (tip trails), v = x
+
+
+@dataclass(frozen=True)
+class Round(Brush):
+    """A round footprint whose diameter is the stroke width (width = pressure)."""
+
+    rotation: float = 0.0
+    name = "round"
+
+    def outline_unit(self, n: int = 256) -> NDArray[np.float64]:
+        a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        return np.column_stack([np.cos(a), np.sin(a)])
+
+
+@dataclass(frozen=True)
+class Ellipse(Brush):
+    """An ellipse, semi-axis ``aspect`` along the motion and 1 across (times ``r``)."""
+
+    aspect: float = 2.0
+    rotation: float = 0.0
+    name = "ellipse"
+
+    def __post_init__(self) -> None:
+        if not self.aspect > 0:
+            raise InputError(f"Ellipse aspect must be positive, got {self.aspect}")
+
+    def outline_unit(self, n: int = 256) -> NDArray[np.float64]:
+        a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        return np.column_stack([self.aspect * np.cos(a), np.sin(a)])
+
+
+BRUSHES: dict[str, type[Brush]] = {"droplet": Droplet, "round": Round, "ellipse": Ellipse}
+_DEFAULTS: dict[str, Brush] = {}
+
+
+def droplet_xy(t: ArrayLike, r: float = 1.0, *, shape: float = 1.0) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The droplet curve of chapter 5: ``x = r (1 - cos 2 pi t) sin 2 pi t``, ``y = r cos 2 pi t``.
+
+    Parameters
+    ----------
+    t : array_like, values in [0, 1]
+    r : float
+        Size (the thesis' ``thickness_i``).
+    shape : float
+        1 = the thesis formula; 0 = a circle (see :class:`Droplet`).
+
+    Returns
+    -------
+    x, y : ndarray, shape of ``t``
+    """
+    a = 2 * np.pi * np.asarray(t, dtype=float)
+    x = r * ((1 - shape) + shape * (1 - np.cos(a))) * np.sin(a)
+    return x, r * np.cos(a)
+
+
+def get_brush(brush: str | Brush | None = "droplet") -> Brush:
+    """A brush instance from a name (``droplet``, ``round``, ``ellipse``) or an instance."""
+    if brush is None:
+        return Droplet()
+    if isinstance(brush, Brush):
+        return brush
+    if isinstance(brush, str) and brush in BRUSHES:
+        if brush not in _DEFAULTS:  # one instance per name, so its geometry is computed once
+            _DEFAULTS[brush] = BRUSHES[brush]()
+        return _DEFAULTS[brush]
+    raise InputError(f"unknown brush {brush!r}: choose one of {', '.join(BRUSHES)}")
+
+
+# --------------------------------------------------------------------------- stamping
+@dataclass(frozen=True, eq=False)
+class Stamps:
+    """Brush positions along one stroke: centres (M, 2) ``[x, y]``, sizes ``r`` (M,), headings (M,)."""
+
+    centers: NDArray[np.float64]
+    r: NDArray[np.float64]
+    heading: NDArray[np.float64]
+
+
+def _check(points: NDArray[np.float64], widths: NDArray[np.float64]) -> None:
+    if not (np.all(np.isfinite(points)) and np.all(np.isfinite(widths))):
+        raise InputError("a stroke holds NaN or infinite points or widths: fix or drop that stroke before drawing")
+    if np.any(widths < 0):
+        raise InputError("a stroke has negative widths: widths are full ink widths in pixels, >= 0")
+
+
+def stamps(points: ArrayLike, widths: ArrayLike, brush: Brush, params: RenderParams = RENDER) -> Stamps:
+    """Resample a stroke by arc length into brush stamps.
+
+    The spacing is ``spacing_fraction * r`` (clipped), so the union of stamps
+    has no visible scallops. The heading is the direction of motion (the
+    central-difference tangent); a one-point stroke gives one stamp, heading 0.
+
+    Raises
+    ------
+    InputError
+        On NaN/inf points or widths, or negative widths.
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    wid = np.asarray(widths, dtype=float).reshape(-1)
+    _check(pts, wid)
+    r_pts = brush.r_for_width(wid)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    total = float(seg.sum())
+    if len(pts) == 0:
+        return Stamps(np.zeros((0, 2)), np.zeros(0), np.zeros(0))
+    if total <= 1e-9:
+        return Stamps(pts[:1].copy(), r_pts[:1].copy(), np.zeros(1))
+    s = np.concatenate([[0.0], np.cumsum(seg)])
+    step = np.clip(params.spacing_fraction * max(float(np.median(r_pts)), 1e-6), params.min_spacing, params.max_spacing)
+    n = max(2, int(np.ceil(total / step)) + 1)
+    si = np.linspace(0.0, total, n)
+    keep = np.concatenate([[True], seg > 0])  # np.interp needs increasing abscissae
+    s_k, p_k, r_k = s[keep], pts[keep], r_pts[keep]
+    c = np.column_stack([np.interp(si, s_k, p_k[:, 0]), np.interp(si, s_k, p_k[:, 1])])
+    r = np.interp(si, s_k, r_k)
+    d = np.gradient(c, axis=0)
+    heading = np.arctan2(d[:, 1], d[:, 0])
+    return Stamps(c, r, heading)
+
+
+@dataclass(frozen=True, eq=False)
+class Layer:
+    """Ink coverage of one stroke in its bounding window ``[r0:r1, c0:c1]`` of the image."""
+
+    r0: int
+    r1: int
+    c0: int
+    c1: int
+    coverage: NDArray[np.float64]
+
+    @property
+    def window(self) -> tuple[slice, slice]:
+        return slice(self.r0, self.r1), slice(self.c0, self.c1)
+
+
+def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *, brush: Brush,
+                 antialias: bool = True, params: RenderParams = RENDER) -> Layer | None:
+    """Coverage (0..1, 1 = ink) of one stroke, in its bounding window; None if it leaves no ink.
+
+    Vectorized: for each distinct stamp size, the pixel offsets of all stamps of
+    that size are evaluated at once. A pixel at distance ``d`` and angle ``phi``
+    (brush frame) from a stamp is covered by ``clip(rho(phi) r - d + 0.5, 0, 1)``
+    with anti-aliasing, by ``d <= rho(phi) r`` without.
+    """
+    h, w = int(shape[0]), int(shape[1])
+    st = stamps(points, widths, brush, params)
+    ok = st.r > 0
+    if not np.any(ok):
+        return None
+    cen, rr, hd = st.centers[ok], st.r[ok], st.heading[ok] + brush.rotation
+    half = np.ceil(rr * brush.extent + 1.0).astype(int)
+    c0 = max(int(np.floor((cen[:, 0] - half).min())), 0)
+    r0 = max(int(np.floor((cen[:, 1] - half).min())), 0)
+    c1 = min(int(np.ceil((cen[:, 0] + half).max())) + 1, w)
+    r1 = min(int(np.ceil((cen[:, 1] + half).max())) + 1, h)
+    if c1 <= c0 or r1 <= r0:
+        return None
+    lw = c1 - c0
+    cov = np.zeros((r1 - r0) * lw)
+    round_brush = isinstance(brush, Round)
+    for k in np.unique(half):
+        sel = half == k
+        o = np.arange(-k, k + 1)
+        oy, ox = np.meshgrid(o, o, indexing="ij")
+        ox, oy = ox.ravel(), oy.ravel()
+        cx, cy = cen[sel, 0], cen[sel, 1]
+        px = np.rint(cx).astype(int)[:, None] + ox[None, :]
+        py = np.rint(cy).astype(int)[:, None] + oy[None, :]
+        inside = (px >= c0) & (px < c1) & (py >= r0) & (py < r1)
+        dx = (px - cx[:, None]).astype(np.float32)
+        dy = (py - cy[:, None]).astype(np.float32)
+        d = np.hypot(dx, dy)
+        rk = rr[sel][:, None].astype(np.float32)
+        if round_brush:
+            bound = rk
+        else:
+            phi = np.arctan2(dy, dx) - hd[sel][:, None].astype(np.float32)
+            bound = brush.radius(phi) * rk
+        val = np.clip(bound - d + 0.5, 0.0, 1.0) if antialias else (d <= bound).astype(np.float32)
+        m = inside & (val > 0)
+        idx = (py[m] - r0) * lw + (px[m] - c0)
+        np.maximum.at(cov, idx, val[m])
+    return Layer(r0, r1, c0, c1, cov.reshape(r1 - r0, lw))
+
+
+def _as_arrays(stroke: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    if isinstance(stroke, Stroke):
+        return stroke.points, stroke.widths
+    arr = np.asarray(stroke, dtype=float)
+    if arr.ndim == 2 and arr.shape[1] >= 3:
+        return arr[:, :2], arr[:, 2]
+    raise InputError("a stroke must be a Stroke or an (N, 3) array of [x, y, width]")
+
+
+def coverage(strokes: Any, shape: tuple[int, int], *, brush: str | Brush = "droplet",
+             antialias: bool = True) -> NDArray[np.float64]:
+    """Ink coverage of the drawn strokes, shape ``shape``, values in [0, 1] (1 = ink)."""
+    b = get_brush(brush)
+    shape = _check_shape(shape)
+    out = np.zeros(shape)
+    for s in strokes:
+        pts, wid = _as_arrays(s)
+        layer = stroke_layer(pts, wid, shape, brush=b, antialias=antialias)
+        if layer is not None:
+            win = out[layer.window]
+            np.maximum(win, layer.coverage, out=win)
+    return out
+
+
+def _check_shape(shape: Any) -> tuple[int, int]:
+    try:
+        h, w = (int(v) for v in tuple(shape)[:2])
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"shape must be (height, width), got {shape!r}") from exc
+    if h <= 0 or w <= 0:
+        raise InputError(f"shape must be positive (height, width), got {shape!r}")
+    return h, w
+
+
+def to_image(cov: NDArray[np.float64]) -> NDArray[np.uint8]:
+    """Coverage (1 = ink) to a uint8 image with 0 = ink, 255 = paper."""
+    return np.rint(255.0 * (1.0 - np.clip(cov, 0.0, 1.0))).astype(np.uint8)
+
+
+def render(strokes: Any, shape: tuple[int, int], *, brush: str | Brush = "droplet",
+           antialias: bool = True) -> NDArray[np.uint8]:
+    """Draw strokes with a brush model (Fig. 4.2).
+
+    Parameters
+    ----------
+    strokes : iterable of Stroke or of ndarray, shape (N, 3)
+        Trajectories ``[x, y]`` in pixels with the full ink width per point.
+    shape : (height, width)
+    brush : {"droplet", "round", "ellipse"} or Brush
+    antialias : bool
+        Soft edges (one pixel of partial coverage) instead of hard ones.
+
+    Returns
+    -------
+    ndarray of uint8, shape ``shape``
+        0 = ink, 255 = paper (the convention of the input images).
+
+    Raises
+    ------
+    InputError
+        For NaN/inf or negative widths, an unknown brush or a bad shape. Strokes of
+        zero width leave no ink (documented skip).
+    """
+    return to_image(coverage(strokes, shape, brush=brush, antialias=antialias))
+
+
+def plot_brush(brush: str | Brush = "droplet", *, r: float = 10.0, heading: float = 0.0, ax: Any = None) -> Any:
+    """Draw a footprint outline with an arrow for the direction of motion; returns the axes."""
+    from ._plot import get_ax
+
+    b = get_brush(brush)
+    ax = get_ax(ax)
+    out = b.outline((0.0, 0.0), r, heading)
+    ax.fill(out[:, 0], out[:, 1], color="0.15", alpha=0.85)
+    ax.annotate("", xy=(1.8 * r * np.cos(heading), 1.8 * r * np.sin(heading)), xytext=(0, 0),
+                arrowprops={"arrowstyle": "->", "color": "tab:red"})
+    lim = 2.0 * r
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(lim, -lim)
+    ax.set_aspect("equal")
+    ax.set_title(f"{b.name} (r = {r:g})")
+    return ax

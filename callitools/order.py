@@ -1,0 +1,369 @@
+"""Stroke direction and stroke order for Korean and CJK characters.
+
+The thesis extracts strokes but gives no rule for their direction or order; a
+robot needs both.  These are the standard rules of East Asian handwriting
+(thesis ref. [18]), written as small functions so that a student can check each
+rule against a character.
+
+Direction of one stroke (:func:`orient_stroke`):
+
+- a (nearly) horizontal stroke goes **left to right** (ㅡ, 一);
+- a rising stroke (提, lower left to upper right at a shallow angle that
+  starts thick and ends in a thin tip) goes **up to the right**;
+- every other stroke goes **top to bottom**: verticals (ㅣ, 丨), left-falling
+  strokes (丿, from the upper right to the lower left), right-falling strokes
+  and dots (from the upper left to the lower right), and folds such as ㄱ
+  (horizontal, then down) or ㄴ (down, then right), whose upper end is their
+  start.
+
+Order of the strokes (:func:`order_strokes`):
+
+1. **Left part before right part, top part before bottom part.**  The strokes
+   are split recursively into groups whose extents do not overlap (an X-Y cut
+   on the strokes, not on the pixels): side by side groups are written left to
+   right (가: ㄱ before ㅏ; 好: 女 before 子), stacked groups top to bottom
+   (한: ㅎ, ㅏ, then ㄴ).
+2. Inside a group that cannot be cut, **top to bottom, then left to right**:
+   strokes are compared by their start point, the upper one first unless both
+   start at about the same height (within ``same_row`` ink widths), then the
+   left one first.
+3. **Horizontal before vertical where they cross** (十, 王): where two strokes
+   cross, the one that is more horizontal at the crossing goes first.
+4. **A dot at the top right is written last** (戈, 尤, 犬, 成): a short
+   free stroke going down to the right in the top-right corner of its group.
+5. **Two strokes that start at one corner**: the left side first if the
+   frame closes (口, 日, 月), the top first if the left side runs on far below
+   it (尸, 卩, 厂, 石).
+6. The last stroke that closes a box (the bottom of 口) comes after what is
+   inside it: rule 2 gives this, because it starts lower than the strokes
+   inside.
+
+Inside a group the pairwise rules 2, 3 and 5 vote (each stroke scores how
+many others it precedes), which keeps the order well defined when two rules
+disagree.
+
+References
+----------
+Thesis chapter 3 (no order given there) and ref. [18]; the rules above are the
+textbook rules of CJK stroke order (筆順).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .strokes import Stroke
+
+
+@dataclass(frozen=True)
+class OrderParams:
+    """Thresholds of the direction and order rules.
+
+    Attributes
+    ----------
+    horizontal_deg : float
+        A stroke whose chord is within this angle of the horizontal is a
+        horizontal stroke (left to right).
+    rising_deg : float
+        A stroke rising to the right at less than this angle, and thicker at its
+        lower-left end, is a rising stroke (提, left to right).
+    taper_ratio : float
+        The lower-left end must be at least this much wider than the other end
+        to count as the thick start of a rising stroke.
+    same_row : float
+        Start points within this many ink widths in height count as the same
+        row (then left goes first).
+    cut_spill : float
+        A stroke may have this fraction of its points across a cut between two
+        parts of a character (rule 1).
+    cross_margin : float
+        Two strokes cross if they meet at least this many ink widths away from
+        the ends of both.
+    touch : float
+        Strokes closer than this (ink widths) touch and stay in one group.
+    shared_start : float
+        Strokes whose starts are closer than this (ink widths) start at one
+        corner (rule 5).
+    runs_below : float
+        At a shared start the left side "runs on below" the top stroke if it
+        ends more than this many ink widths lower (rule 5).
+    dot_length : float
+        A dot is shorter than this many ink widths (rule 4).
+    corner_frac : float
+        A top-right dot lies in this top fraction and right fraction of its
+        group's box (rule 4).
+    """
+
+    horizontal_deg: float = 25.0
+    rising_deg: float = 50.0
+    taper_ratio: float = 1.15
+    same_row: float = 1.0
+    cut_spill: float = 0.15
+    cross_margin: float = 0.8
+    shared_start: float = 1.5
+    touch: float = 0.75
+    runs_below: float = 1.5
+    dot_length: float = 3.5
+    corner_frac: float = 0.35
+
+
+def _end_width(s: Stroke, at_start: bool) -> float:
+    n = len(s)
+    k = max(1, n // 5)
+    w = s.widths[:k] if at_start else s.widths[n - k:]
+    return float(np.mean(w)) if len(w) else 0.0
+
+
+def writing_start_first(s: Stroke, params: OrderParams = OrderParams()) -> bool:
+    """True if ``s.points[0]`` is where the stroke is written from (see the module rules)."""
+    if len(s) < 2:
+        return True
+    p, q = s.points[0], s.points[-1]
+    d = q - p
+    dx, dy = float(d[0]), float(d[1])
+    if dx == 0 and dy == 0:
+        return True
+    ang = np.degrees(np.arctan2(abs(dy), abs(dx)))  # 0 = horizontal, 90 = vertical
+    if ang <= params.horizontal_deg:
+        return dx > 0  # left to right
+    # the end that is lower-left when the chord rises to the right
+    rising = (dx > 0) != (dy > 0)  # one end is lower-left, the other upper-right
+    if rising and ang <= params.rising_deg:
+        lower_left_is_start = dx > 0  # start is left (and, since rising, lower)
+        w_ll = _end_width(s, lower_left_is_start)
+        w_ur = _end_width(s, not lower_left_is_start)
+        if w_ll >= params.taper_ratio * w_ur:
+            return lower_left_is_start
+    return dy > 0  # top to bottom
+
+
+def orient_stroke(s: Stroke, params: OrderParams = OrderParams()) -> Stroke:
+    """The stroke in writing direction (reversed if needed)."""
+    return s if writing_start_first(s, params) else s.reversed()
+
+
+def _typical_width(strokes: list[Stroke]) -> float:
+    w = np.concatenate([s.widths for s in strokes]) if strokes else np.zeros(0)
+    w = w[w > 0]
+    return float(np.median(w)) if w.size else 1.0
+
+
+def crossing(a: Stroke, b: Stroke, width: float, margin: float) -> NDArray[np.float64] | None:
+    """Where ``a`` and ``b`` cross with both running on past the crossing, else None.
+
+    Returns
+    -------
+    ndarray, shape (2, 2) or None
+        Unit tangents of ``a`` and ``b`` at the crossing.
+    """
+    pa, pb = a.points, b.points
+    if len(pa) < 3 or len(pb) < 3:
+        return None
+    d = np.linalg.norm(pa[:, None, :] - pb[None, :, :], axis=2)
+    i, j = np.unravel_index(int(np.argmin(d)), d.shape)
+    if d[i, j] > 0.5 * width:
+        return None
+    sa = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(pa, axis=0), axis=1))])
+    sb = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(pb, axis=0), axis=1))])
+    m = margin * width
+    if min(sa[i], sa[-1] - sa[i]) < m or min(sb[j], sb[-1] - sb[j]) < m:
+        return None
+
+    def tangent(p: NDArray[np.float64], s: NDArray[np.float64], k: int) -> NDArray[np.float64]:
+        lo = int(np.searchsorted(s, s[k] - width))
+        hi = min(len(p) - 1, int(np.searchsorted(s, s[k] + width)))
+        v = p[hi] - p[lo]
+        return v / max(np.linalg.norm(v), 1e-9)
+
+    return np.array([tangent(pa, sa, i), tangent(pb, sb, j)])
+
+
+def _initial_direction(s: Stroke, length: float) -> NDArray[np.float64]:
+    """Unit vector from the start to the point ``length`` px along the stroke."""
+    seg = np.linalg.norm(np.diff(s.points, axis=0), axis=1)
+    k = min(len(s) - 1, int(np.searchsorted(np.cumsum(seg), length)) + 1)
+    v = s.points[k] - s.points[0]
+    return v / max(float(np.linalg.norm(v)), 1e-9)
+
+
+def _shared_start(a: Stroke, b: Stroke, width: float, params: OrderParams) -> int:
+    """Rule 5: two strokes that start at one corner (口, 尸, 厂, 月); 0 if the rule does not apply.
+
+    The stroke that sets off more horizontally (the top, often a fold ``𠃌``)
+    and the one that sets off more vertically (the left side) start together.
+    If the left side ends about where the top's stroke ends (a closed frame:
+    口, 日, 月, 冂) the left side goes first; if it runs on far below (尸, 卩, 厂)
+    the top goes first.
+    """
+    if np.linalg.norm(a.start - b.start) > params.shared_start * width:
+        return 0
+    da, db = _initial_direction(a, 2 * width), _initial_direction(b, 2 * width)
+    if abs(abs(da[0]) - abs(db[0])) < 0.3:
+        return 0
+    top, side = (a, b) if abs(da[0]) > abs(db[0]) else (b, a)
+    side_first = side.points[:, 1].max() <= top.points[:, 1].max() + params.runs_below * width
+    a_first = side_first == (side is a)
+    return -1 if a_first else 1
+
+
+def _crossing_rule(a: Stroke, b: Stroke, width: float, params: OrderParams) -> int:
+    """Rule 3: where two strokes cross, the more horizontal one first; 0 if they do not cross."""
+    t = crossing(a, b, width, params.cross_margin)
+    if t is None:
+        return 0
+    ha, hb = abs(t[0, 0]), abs(t[1, 0])  # horizontality at the crossing
+    if abs(ha - hb) <= 0.2:
+        return 0
+    return -1 if ha > hb else 1
+
+
+def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params: OrderParams,
+         touch: NDArray[np.bool_]) -> list[list[int]]:
+    """Split a group by a line across ``axis`` (0: a vertical line, left | right; 1: top / bottom).
+
+    A line is a cut if every stroke lies on one side of it, but for at most
+    ``cut_spill`` of its points (Kai-style strokes reach a little into the
+    neighbouring part), no touching strokes are separated, and both sides hold
+    strokes.  Of all cuts the one with the fewest spilled points is taken (the
+    middle of the best run); the caller cuts the two sides again.
+
+    Returns
+    -------
+    list of list of int
+        One group (``[idx]``) if there is no cut, else the two sides, first side first.
+    """
+    coords = [strokes[i].points[:, axis] for i in idx]
+    lo = min(float(c.min()) for c in coords)
+    hi = max(float(c.max()) for c in coords)
+    ids = np.array(idx)
+    cs = np.arange(lo + width, hi - width + 1e-9, 1.0)
+    # fracs[k, m]: share of stroke k's points before the line at cs[m]
+    fracs = np.array([np.searchsorted(np.sort(p), cs) / len(p) for p in coords]).reshape(len(idx), len(cs))
+    best: tuple[float, list[float]] | None = None
+    for m, c in enumerate(cs):
+        f = fracs[:, m]
+        if np.any((f > params.cut_spill) & (f < 1 - params.cut_spill)):
+            continue
+        first = f >= 0.5
+        if first.all() or not first.any():
+            continue
+        if touch[np.ix_(ids[first], ids[~first])].any():
+            continue
+        spill = float(np.minimum(f, 1 - f).sum())
+        if best is None or spill < best[0] - 1e-9:
+            best = (spill, [float(c)])
+        elif abs(spill - best[0]) <= 1e-9:
+            best[1].append(float(c))
+    if best is None:
+        return [idx]
+    c = float(np.median(best[1]))
+    first_side = [i for i in idx if np.mean(strokes[i].points[:, axis] < c) >= 0.5]
+    return [first_side, [i for i in idx if i not in first_side]]
+
+
+def touching(strokes: list[Stroke], dist: float) -> NDArray[np.bool_]:
+    """``(n, n)`` bool: strokes that come closer than ``dist`` px."""
+    from scipy.spatial import cKDTree
+
+    n = len(strokes)
+    out = np.zeros((n, n), bool)
+    trees = [cKDTree(s.points) for s in strokes]
+    for i in range(n):
+        for j in range(i + 1, n):
+            d, _ = trees[j].query(strokes[i].points, k=1, distance_upper_bound=dist)
+            out[i, j] = out[j, i] = bool(np.isfinite(d).any())
+    return out
+
+
+def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) -> list[int]:
+    """Writing order of (already oriented) strokes.
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+
+    Returns
+    -------
+    list of int
+        Indices into ``strokes``, first stroke first.
+    """
+    if not strokes:
+        return []
+    width = _typical_width(strokes)
+    touch = touching(strokes, params.touch * width)
+
+    def rec(idx: list[int], depth: int) -> list[int]:
+        if len(idx) <= 1 or depth > 40:
+            return _order_group(idx, strokes, width, params)
+        for axis in (0, 1):  # left | right first, then top / bottom
+            parts = _cut(idx, strokes, axis, width, params, touch)
+            if len(parts) > 1:
+                return [k for grp in parts for k in rec(grp, depth + 1)]
+        return _order_group(idx, strokes, width, params)
+
+    return rec(list(range(len(strokes))), 0)
+
+
+def _is_top_right_dot(s: Stroke, others: list[Stroke], box: NDArray[np.float64], width: float,
+                      params: OrderParams) -> bool:
+    """Rule 4: a free dot (丶, down to the right) in the top-right corner of its group (戈, 尤, 犬)."""
+    d = s.end - s.start
+    if s.length > params.dot_length * width or not (d[0] > 0 and d[1] > 0):
+        return False
+    c = s.points.mean(axis=0)
+    w, h = box[2] - box[0], box[3] - box[1]
+    if w <= 0 or h <= 0 or c[0] < box[0] + (1 - params.corner_frac) * w or c[1] > box[1] + params.corner_frac * h:
+        return False
+    for o in others:
+        if o is s:
+            continue
+        if np.linalg.norm(s.points[:, None, :] - o.points[None, :, :], axis=2).min() < width:
+            return False
+    return True
+
+
+def _position(a: Stroke, b: Stroke, width: float, params: OrderParams) -> int:
+    """Rule 2: -1 if ``a`` starts higher (or, in the same row, further left) than ``b``."""
+    ya, yb = a.start[1], b.start[1]
+    if abs(ya - yb) > params.same_row * width:
+        return -1 if ya < yb else 1
+    xa, xb = a.start[0], b.start[0]
+    if xa != xb:
+        return -1 if xa < xb else 1
+    return -1 if ya < yb else (1 if ya > yb else 0)
+
+
+def _order_group(idx: list[int], strokes: list[Stroke], width: float, params: OrderParams) -> list[int]:
+    """Order one group that cannot be cut.
+
+    Rules 3 and 5 (crossings, shared starts) are hard constraints: a stroke is
+    written only after every stroke that must precede it.  Among the strokes
+    that may come next, rule 2 picks the one that starts highest (then
+    leftmost), by pairwise vote.  If the constraints contradict each other the
+    position rule alone decides.  Rule 4 then moves top-right dots to the end.
+    """
+    before: dict[int, set[int]] = {i: set() for i in idx}  # before[j]: strokes that must precede j
+    for ii, i in enumerate(idx):
+        for j in idx[ii + 1:]:
+            c = _shared_start(strokes[i], strokes[j], width, params) or _crossing_rule(
+                strokes[i], strokes[j], width, params)
+            if c < 0:
+                before[j].add(i)
+            elif c > 0:
+                before[i].add(j)
+    out: list[int] = []
+    left = list(idx)
+    while left:
+        ready = [i for i in left if not (before[i] & set(left))] or left
+        wins = {i: sum(_position(strokes[i], strokes[j], width, params) < 0 for j in ready if j != i)
+                for i in ready}
+        nxt = min(ready, key=lambda i: (-wins[i], strokes[i].start[1], strokes[i].start[0]))
+        out.append(nxt)
+        left.remove(nxt)
+    pts = np.vstack([strokes[i].points for i in idx])
+    box = np.array([*pts.min(axis=0), *pts.max(axis=0)])
+    group = [strokes[i] for i in idx]
+    dots = [i for i in out if len(idx) > 2 and _is_top_right_dot(strokes[i], group, box, width, params)]
+    return [i for i in out if i not in dots] + dots

@@ -1,0 +1,78 @@
+"""The demo, draw and learn commands (README quick start)."""
+import json
+
+import numpy as np
+import pytest
+
+from callitools.cli import main
+
+
+@pytest.fixture(scope="module")
+def demo_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo") / "callitools-demo"
+    assert main(["demo", "--out", str(out), "--iterations", "3"]) == 0
+    return out
+
+
+def test_demo_writes_its_files(demo_dir, capsys):
+    for name in ("original.png", "strokes.png", "before.png", "after_3.png", "fig5_2_iterations.png",
+                 "fig5_5_learning_curve.png", "fig5_7_overview.png", "metrics.json", "strokes.json"):
+        assert (demo_dir / name).is_file(), name
+    m = json.loads((demo_dir / "metrics.json").read_text())
+    assert m["iterations"] == 3 and len(m["curve"]) == 4
+    for key in ("correlation", "iou"):
+        assert m["after"][key] >= 0 and m["before"][key] >= 0
+    assert m["after"]["correlation"] >= m["before"]["correlation"]
+
+
+def test_demo_again_into_its_own_folder(demo_dir):
+    assert main(["demo", "--out", str(demo_dir), "--iterations", "0"]) == 0
+
+
+def test_demo_refuses_a_foreign_folder(tmp_path, capsys):
+    (tmp_path / "thesis.docx").write_text("mine")
+    assert main(["demo", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("callitools: error:") and "--force" in err[0]
+    assert (tmp_path / "thesis.docx").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["thesis.docx"]
+
+
+def _user_image(path):
+    from PIL import Image
+
+    img = np.full((96, 96), 255, np.uint8)
+    img[20:32, 15:80] = 0
+    img[20:80, 60:72] = 0
+    Image.fromarray(img).save(path)
+    return path
+
+
+def test_learn_and_draw_on_a_user_image(tmp_path, capsys):
+    img = _user_image(tmp_path / "mine.png")
+    assert main(["learn", str(img), "--iterations", "1", "--out", str(tmp_path / "learned")]) == 0
+    assert json.loads((tmp_path / "learned" / "metrics.json").read_text())["iterations"] == 1
+    assert main(["draw", str(img)]) == 0
+    assert (tmp_path / "mine-drawn.png").is_file()
+    capsys.readouterr()
+    assert main(["draw", str(img)]) == 2  # never overwrites silently
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "already exists" in err[0]
+
+
+@pytest.mark.parametrize("argv", [["learn", "no-such.png"], ["draw", "no-such.png"],
+                                  ["learn", "x.png", "--iterations", "-2"]])
+def test_failures_are_one_line(argv, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("callitools: error:")
+
+
+def test_blank_image_is_one_line(tmp_path, capsys):
+    from PIL import Image
+
+    Image.fromarray(np.full((40, 40), 255, np.uint8)).save(tmp_path / "blank.png")
+    assert main(["draw", str(tmp_path / "blank.png")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("callitools: error:")

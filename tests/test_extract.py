@@ -1,0 +1,93 @@
+"""Tests of the entry point callitools.extract and the `callitools extract` command."""
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from callitools.cli import main
+from callitools.errors import InputError
+from callitools.extract import Extraction, extract, extract_strokes
+from callitools.strokes import Stroke
+
+
+@pytest.fixture(scope="module")
+def img():
+    a = np.full((256, 256), 255, np.uint8)
+    a[40:52, 40:200] = 0
+    a[80:220, 120:132] = 0
+    return a
+
+
+@pytest.fixture()
+def png(tmp_path, img):
+    p = tmp_path / "char.png"
+    Image.fromarray(img).save(p)
+    return p
+
+
+def test_extract_thesis_keeps_details_and_is_deterministic(img):
+    res = extract(img, method="thesis", random_state=5)
+    assert isinstance(res, Extraction) and res.method == "thesis"
+    assert res.character.shape == (256, 256)
+    assert "trace" in res.details and "gmm" in res.details
+    again = extract_strokes(img, method="thesis", random_state=5)
+    assert len(again) == len(res.strokes)
+    for a, b in zip(again, res.strokes):
+        assert isinstance(a, Stroke)
+        np.testing.assert_array_equal(a.points, b.points)
+
+
+def test_extract_default_is_deterministic(img):
+    a = extract_strokes(img)
+    b = extract_strokes(img)
+    assert len(a) == len(b) >= 1
+    for s, t in zip(a, b):
+        np.testing.assert_array_equal(s.points, t.points)
+
+
+def test_unknown_method_and_parameters(img):
+    with pytest.raises(InputError, match="choose one of"):
+        extract(img, method="magic")
+    with pytest.raises(InputError, match="valid names are") as exc:
+        extract(img, method="thesis", bogus=1)
+    assert "k_max" in str(exc.value)
+    with pytest.raises(InputError, match="bogus"):
+        extract(img, method="default", bogus=1)
+
+
+def test_cli_extract_prints_writes_json_and_plot(png, tmp_path, capsys):
+    out_json, out_png = tmp_path / "s.json", tmp_path / "s.png"
+    rc = main(["extract", str(png), "--method", "thesis", "--json", str(out_json), "--plot", str(out_png)])
+    assert rc == 0
+    text = capsys.readouterr().out
+    doc = json.loads(out_json.read_text())
+    assert doc["method"] == "thesis" and doc["shape"] == [256, 256]
+    assert f"{len(doc['strokes'])} strokes" in text
+    strokes = [Stroke.from_dict(d) for d in doc["strokes"]]
+    assert all(len(s) >= 2 for s in strokes)
+    assert out_png.stat().st_size > 1000
+    with Image.open(out_png) as im:
+        assert im.size[0] > 100
+
+
+def test_cli_extract_refuses_to_overwrite_without_force(png, tmp_path, capsys):
+    out_json = tmp_path / "s.json"
+    out_json.write_text("mine")
+    assert main(["extract", str(png), "--method", "thesis", "--json", str(out_json)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert out_json.read_text() == "mine"
+    out_png = tmp_path / "p.png"
+    out_png.write_bytes(b"mine")
+    assert main(["extract", str(png), "--method", "thesis", "--plot", str(out_png)]) == 2
+    assert out_png.read_bytes() == b"mine"
+    assert main(["extract", str(png), "--method", "thesis", "--json", str(out_json), "--force"]) == 0
+    assert json.loads(out_json.read_text())["method"] == "thesis"
+
+
+def test_cli_extract_bad_image_is_one_line_error(tmp_path, capsys):
+    bad = tmp_path / "not.png"
+    bad.write_text("hello")
+    assert main(["extract", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("callitools: error:") and len(err.strip().splitlines()) == 1

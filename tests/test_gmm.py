@@ -1,0 +1,315 @@
+"""callitools.gmm against scikit-learn, EM's properties, model selection, bad inputs."""
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from callitools.errors import InputError
+from callitools.gmm import (
+    GaussianMixture,
+    check_params,
+    e_step,
+    kmeans_init,
+    log_gaussian_density,
+    m_step,
+    merge_components,
+    merge_costs,
+    select_n_components,
+)
+
+
+def _blobs(seed=0, d=2, n=(200, 150, 120)):
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform(-10, 10, size=(len(n), d))
+    parts = [rng.normal(size=(k, d)) @ rng.normal(size=(d, d)) * 0.7 + c for k, c in zip(n, centres)]
+    return np.concatenate(parts)
+
+
+def _line_and_blob(seed=0):
+    """A straight line of 'skeleton pixels' (zero variance across it) next to a blob."""
+    rng = np.random.default_rng(seed)
+    line = np.column_stack([np.arange(60.0), np.full(60, 5.0)])
+    diag = np.column_stack([np.arange(40.0), np.arange(40.0) + 20.0])
+    return np.concatenate([line, diag, rng.normal(size=(80, 2)) * 2 + [30, -10]])
+
+
+# ----------------------------------------------------------------------------- scikit-learn parity
+@pytest.mark.parametrize("d", [1, 2, 3])
+@pytest.mark.parametrize("K", [1, 3, 5])
+def test_same_fit_as_sklearn_from_same_start(d, K):
+    sk_mixture = pytest.importorskip("sklearn.mixture")
+    X = _blobs(seed=d * 10 + K, d=d)
+    w, m, c = kmeans_init(X, K, np.random.default_rng(K))
+    ours = GaussianMixture(K, reg_covar=1e-6, tol=1e-5, max_iter=200).fit(X, init_params=(w, m, c))
+    sk = sk_mixture.GaussianMixture(
+        K, covariance_type="full", reg_covar=1e-6, tol=1e-5, max_iter=200,
+        weights_init=w, means_init=m, precisions_init=np.linalg.inv(c),
+    ).fit(X)
+    assert ours.n_iter_ == sk.n_iter_
+    assert ours.converged_ == sk.converged_
+    assert ours.lower_bound_ == pytest.approx(sk.lower_bound_, rel=1e-6)
+    assert ours.score(X) == pytest.approx(sk.score(X), rel=1e-6)
+    np.testing.assert_allclose(ours.lower_bounds_, sk.lower_bounds_, rtol=1e-6)
+    np.testing.assert_allclose(ours.weights_, sk.weights_, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(ours.means_, sk.means_, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(ours.covariances_, sk.covariances_, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(ours.score_samples(X), sk.score_samples(X), rtol=1e-6)
+    np.testing.assert_allclose(ours.predict_proba(X), sk.predict_proba(X), atol=1e-8)
+    np.testing.assert_array_equal(ours.predict(X), sk.predict(X))
+    assert ours.bic(X) == pytest.approx(sk.bic(X), rel=1e-9)
+    assert ours.aic(X) == pytest.approx(sk.aic(X), rel=1e-9)
+
+
+def test_same_fit_as_sklearn_on_degenerate_lines():
+    """Components on straight pixel lines stay positive definite thanks to reg_covar, exactly like sklearn."""
+    sk_mixture = pytest.importorskip("sklearn.mixture")
+    X = _line_and_blob()
+    w, m, c = kmeans_init(X, 6, np.random.default_rng(3))
+    ours = GaussianMixture(6, tol=1e-4, max_iter=300).fit(X, init_params=(w, m, c))
+    sk = sk_mixture.GaussianMixture(6, tol=1e-4, max_iter=300, weights_init=w, means_init=m,
+                                    precisions_init=np.linalg.inv(c)).fit(X)
+    assert ours.score(X) == pytest.approx(sk.score(X), rel=1e-6)
+    np.testing.assert_allclose(ours.means_, sk.means_, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(ours.covariances_, sk.covariances_, rtol=1e-6, atol=1e-8)
+    assert np.all(np.linalg.eigvalsh(ours.covariances_) > 0)
+
+
+def test_bic_equals_sklearn_for_the_same_model():
+    sk_mixture = pytest.importorskip("sklearn.mixture")
+    X = _blobs(seed=4, d=2)
+    sk = sk_mixture.GaussianMixture(4, random_state=0).fit(X)
+    ours = GaussianMixture.from_params(sk.weights_, sk.means_, sk.covariances_)
+    assert ours.bic(X) == pytest.approx(sk.bic(X), rel=1e-10)
+    assert ours.aic(X) == pytest.approx(sk.aic(X), rel=1e-10)
+    assert ours.n_parameters() == sk._n_parameters()
+
+
+def test_density_matches_scipy_for_d2_fast_path_and_general_path():
+    from scipy.stats import multivariate_normal
+
+    rng = np.random.default_rng(1)
+    for d in (2, 3):
+        X = rng.normal(size=(50, d)) * 5
+        A = rng.normal(size=(4, d, d))
+        cov = A @ np.swapaxes(A, 1, 2) + 0.1 * np.eye(d)
+        mu = rng.normal(size=(4, d))
+        got = log_gaussian_density(X, mu, cov)
+        want = np.column_stack([multivariate_normal(mu[k], cov[k]).logpdf(X) for k in range(4)])
+        np.testing.assert_allclose(got, want, rtol=1e-10)
+
+
+def test_m_step_is_eqs_2_8_to_2_10():
+    rng = np.random.default_rng(2)
+    X = rng.normal(size=(40, 2))
+    resp = rng.uniform(size=(40, 3))
+    resp /= resp.sum(1, keepdims=True)
+    w, m, c = m_step(X, resp, reg_covar=0.0)
+    for k in range(3):
+        nk = resp[:, k].sum()
+        mu = (resp[:, k, None] * X).sum(0) / nk
+        diff = X - mu
+        cov = (resp[:, k, None, None] * diff[:, :, None] * diff[:, None, :]).sum(0) / nk
+        np.testing.assert_allclose(m[k], mu, rtol=1e-12)
+        np.testing.assert_allclose(c[k], cov, rtol=1e-10)
+        assert w[k] == pytest.approx(nk / 40, rel=1e-12)
+
+
+# ----------------------------------------------------------------------------- EM properties
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), K=st.integers(1, 5), n=st.integers(20, 120), collinear=st.booleans())
+def test_em_properties(seed, K, n, collinear):
+    rng = np.random.default_rng(seed)
+    X = rng.normal(size=(n, 2)) * rng.uniform(0.1, 10, size=2)
+    if collinear:  # pixel-like data: integer coordinates, part of it on one straight line
+        X = np.round(X)
+        X[: n // 2, 1] = 3.0
+    gm = GaussianMixture(K, random_state=seed, tol=1e-8, max_iter=60).fit(X, record=True)
+    assert gm.weights_.sum() == pytest.approx(1.0, abs=1e-12)
+    assert np.all(gm.weights_ >= 0)
+    np.testing.assert_allclose(gm.covariances_, np.swapaxes(gm.covariances_, 1, 2))
+    assert np.all(np.linalg.eigvalsh(gm.covariances_) > 0)
+    ll = np.array([step.log_likelihood for step in gm.history_])
+    # EM never decreases the log-likelihood (up to floating point rounding of a sum of n terms)
+    assert np.all(np.diff(ll) >= -1e-9 * np.maximum(1.0, np.abs(ll[1:])))
+    assert ll[-1] == pytest.approx(gm.score(X), rel=1e-12, abs=1e-12)
+    np.testing.assert_allclose(ll[:-1], gm.lower_bounds_)
+    resp = gm.predict_proba(X)
+    np.testing.assert_allclose(resp.sum(1), 1.0)
+
+
+def test_history_steps_through_em():
+    X = _blobs(seed=5)
+    gm = GaussianMixture(3, random_state=0, tol=1e-6).fit(X, record=True)
+    assert len(gm.history_) == gm.n_iter_ + 1
+    assert [s.iteration for s in gm.history_] == list(range(gm.n_iter_ + 1))
+    last = gm.history_[-1]
+    np.testing.assert_array_equal(last.means, gm.means_)
+    assert last.resp.shape == (X.shape[0], 3)
+    first = gm.history_[0]
+    again = GaussianMixture(3, max_iter=1).fit(X, init_params=(first.weights, first.means, first.covariances))
+    np.testing.assert_allclose(again.means_, gm.history_[1].means)
+
+
+def test_far_query_is_finite():
+    gm = GaussianMixture(2, random_state=0).fit(_blobs(seed=6))
+    far = np.array([[1e6, -1e6], [1e8, 1e8]])
+    assert np.all(np.isfinite(gm.predict_proba(far)))
+    np.testing.assert_allclose(gm.predict_proba(far).sum(1), 1.0)
+    assert np.all(np.isfinite(gm.score_samples(far)))
+
+
+def test_deterministic():
+    X = _blobs(seed=7)
+    a = GaussianMixture(4, random_state=3).fit(X)
+    b = GaussianMixture(4, random_state=3).fit(X)
+    np.testing.assert_array_equal(a.means_, b.means_)
+    np.testing.assert_array_equal(a.covariances_, b.covariances_)
+    s1 = select_n_components(X, 5, random_state=1)
+    s2 = select_n_components(X, 5, random_state=1)
+    np.testing.assert_array_equal(s1.bic, s2.bic)
+
+
+def test_recovers_separated_blobs():
+    rng = np.random.default_rng(8)
+    centres = np.array([[0, 0], [20, 0], [0, 20]])
+    X = np.concatenate([rng.normal(size=(150, 2)) + c for c in centres])
+    gm = GaussianMixture(3, random_state=0).fit(X)
+    got = gm.means_[np.argsort(gm.means_[:, 0] + 2 * gm.means_[:, 1])]
+    np.testing.assert_allclose(got, centres[[0, 1, 2]], atol=0.3)
+    np.testing.assert_allclose(gm.weights_, 1 / 3, atol=0.01)
+
+
+def test_warm_start_from_converged_model_stops_at_once():
+    X = _blobs(seed=9)
+    gm = GaussianMixture(3, random_state=0, tol=1e-8, max_iter=500).fit(X)
+    again = GaussianMixture(3, tol=1e-6).fit(X, init_params=gm.params)
+    assert again.n_iter_ <= 2
+    assert again.score(X) >= gm.score(X) - 1e-12
+
+
+# ----------------------------------------------------------------------------- merging, selection
+def test_merge_components_matches_moments():
+    rng = np.random.default_rng(10)
+    w = np.array([0.2, 0.5, 0.3])
+    m = rng.normal(size=(3, 2))
+    A = rng.normal(size=(3, 2, 2))
+    c = A @ np.swapaxes(A, 1, 2) + 0.1 * np.eye(2)
+    w2, m2, c2 = merge_components(w, m, c, 2, 0)
+    assert w2.shape == (2,) and m2.shape == (2, 2) and c2.shape == (2, 2, 2)
+    np.testing.assert_allclose(w2, [0.5, 0.5])
+    # the merged Gaussian has the mean and covariance of the two-component sub-mixture
+    mu = (0.2 * m[0] + 0.3 * m[2]) / 0.5
+    second = (0.2 * (c[0] + np.outer(m[0], m[0])) + 0.3 * (c[2] + np.outer(m[2], m[2]))) / 0.5
+    np.testing.assert_allclose(m2[0], mu)
+    np.testing.assert_allclose(c2[0], second - np.outer(mu, mu), atol=1e-12)
+    np.testing.assert_array_equal(m2[1], m[1])
+    check_params(w2, m2, c2)
+
+
+def test_merge_costs_prefer_neighbours():
+    w = np.full(3, 1 / 3)
+    m = np.array([[0.0, 0.0], [1.0, 0.0], [30.0, 30.0]])
+    c = np.tile(np.eye(2), (3, 1, 1))
+    cost = merge_costs(w, m, c)
+    np.testing.assert_allclose(cost, cost.T)
+    assert np.all(np.isinf(np.diag(cost)))
+    assert np.argmin(cost) in (1, 3)  # pair (0, 1)
+    assert np.all(cost[~np.eye(3, dtype=bool)] >= 0)
+
+
+@pytest.mark.parametrize("strategy", ["merge", "independent"])
+def test_select_n_components(strategy):
+    rng = np.random.default_rng(11)
+    centres = np.array([[0, 0], [15, 0], [0, 15], [15, 15]])
+    X = np.concatenate([rng.normal(size=(100, 2)) + c for c in centres])
+    sel = select_n_components(X, 8, strategy=strategy, random_state=0)
+    np.testing.assert_array_equal(sel.n_components, np.arange(1, 9))
+    assert sel.bic.shape == (8,) and np.all(np.isfinite(sel.bic))
+    assert sel.best_n_components == 4
+    assert sel.best_.n_components == 4 and sel.best_.means_.shape == (4, 2)
+    assert sel.model(3).means_.shape == (3, 2)
+    for k, model in zip(sel.n_components, sel.models):
+        assert model.bic(X) == pytest.approx(sel.bic[k - 1])
+    if strategy == "merge":
+        assert len(sel.merges) == 7
+    with pytest.raises(InputError, match="no model with 9"):
+        sel.model(9)
+
+
+def test_merge_sweep_bic_close_to_independent_fits():
+    X = _line_and_blob(seed=12)
+    merge = select_n_components(X, 10, random_state=0)
+    indep = select_n_components(X, 10, strategy="independent", random_state=0)
+    assert merge.bic.min() <= indep.bic.min() + 0.01 * abs(indep.bic.min())
+
+
+# ----------------------------------------------------------------------------- bad input
+@pytest.mark.parametrize(
+    "X, match",
+    [
+        (np.array([[0.0, 1.0], [np.nan, 2.0], [1.0, 1.0]]), "NaN or infinity"),
+        (np.array([[0.0, 1.0], [np.inf, 2.0], [1.0, 1.0]]), "NaN or infinity"),
+        (np.arange(10.0), "reshape"),
+        (np.zeros((4, 3, 2)), "2-D"),
+        (np.zeros((0, 2)), "empty"),
+        ([["a", "b"]], "numeric"),
+    ],
+)
+def test_bad_data(X, match):
+    with pytest.raises(InputError, match=match):
+        GaussianMixture(1).fit(X)
+    with pytest.raises(ValueError):  # InputError is a ValueError
+        select_n_components(X, 1)
+
+
+def test_fewer_samples_than_components():
+    X = np.random.default_rng(0).normal(size=(3, 2))
+    with pytest.raises(InputError, match="fewer than n_components=5"):
+        GaussianMixture(5).fit(X)
+    with pytest.raises(InputError, match="fewer than n_components=4"):
+        select_n_components(X, 4)
+
+
+@pytest.mark.parametrize("K", [0, -2, 2.5, "3", None, True])
+def test_bad_n_components(K):
+    X = np.random.default_rng(0).normal(size=(30, 2))
+    with pytest.raises(InputError, match="n_components"):
+        GaussianMixture(K).fit(X)
+    with pytest.raises(InputError, match="k_max"):
+        select_n_components(X, K)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [({"reg_covar": -1.0}, "reg_covar"), ({"tol": -1.0}, "tol"), ({"max_iter": -1}, "max_iter"),
+     ({"init": "nope"}, "init")],
+)
+def test_bad_hyperparameters(kwargs, match):
+    with pytest.raises(InputError, match=match):
+        GaussianMixture(2, **kwargs).fit(np.random.default_rng(0).normal(size=(30, 2)))
+
+
+def test_bad_use_of_fitted_model():
+    X = np.random.default_rng(0).normal(size=(30, 2))
+    with pytest.raises(InputError, match="not fitted"):
+        GaussianMixture(2).score(X)
+    gm = GaussianMixture(2, random_state=0).fit(X)
+    with pytest.raises(InputError, match="fitted on 2"):
+        gm.predict(np.zeros((4, 3)))
+    with pytest.raises(InputError, match="init_params have 2 components"):
+        GaussianMixture(3).fit(X, init_params=gm.params)
+    with pytest.raises(InputError, match="positive definite"):
+        GaussianMixture.from_params([1.0], [[0.0, 0.0]], [[[1.0, 0.0], [0.0, -1.0]]])
+    with pytest.raises(InputError, match="inconsistent"):
+        GaussianMixture.from_params([0.5, 0.5], [[0.0, 0.0]], [np.eye(2)])
+    with pytest.raises(InputError, match="strategy"):
+        select_n_components(X, 3, strategy="best")
+
+
+def test_e_step_log_domain_consistency():
+    X = _blobs(seed=13)
+    gm = GaussianMixture(3, random_state=0).fit(X)
+    resp, log_prob = e_step(X, *gm.params)
+    direct = np.exp(log_gaussian_density(X, gm.means_, gm.covariances_)) * gm.weights_
+    np.testing.assert_allclose(log_prob, np.log(direct.sum(1)), rtol=1e-10)
+    np.testing.assert_allclose(resp, direct / direct.sum(1, keepdims=True), atol=1e-12)

@@ -1,0 +1,88 @@
+"""Tests of callitools.thesis: the thesis pipeline of chapter 3 end to end."""
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from callitools.agent import AgentParams
+from callitools.errors import InputError
+from callitools.image import load_character
+from callitools.thesis import PARAMS, default_k_max, extract_thesis
+
+
+def page():
+    return np.full((256, 256), 255, np.uint8)
+
+
+@pytest.fixture(scope="module")
+def two_bars():
+    img = page()
+    img[40:52, 40:200] = 0  # horizontal
+    img[80:220, 120:132] = 0  # vertical, apart from it
+    return load_character(img)
+
+
+@pytest.fixture(scope="module")
+def run(two_bars):
+    return extract_thesis(two_bars, random_state=0)
+
+
+def test_strokes_cover_the_skeleton_and_stay_on_the_page(two_bars, run):
+    strokes, details = run
+    assert len(strokes) >= 2
+    pts = np.concatenate([s.points for s in strokes])
+    d, _ = cKDTree(pts).query(two_bars.points)
+    assert np.percentile(d, 95) < 4.0
+    assert np.all((pts > -5) & (pts < 261))
+    # each stroke lies on one of the bars: the pipeline never joins the two
+    for s in strokes:
+        horizontal = np.all(np.abs(s.points[:, 1] - 45.5) < 6)
+        vertical = np.all(np.abs(s.points[:, 0] - 125.5) < 6)
+        assert horizontal or vertical
+
+
+def test_details_hold_every_stage(run):
+    strokes, d = run
+    for key in ("points", "gmm_points", "selection", "gmm", "axes", "intersections", "agent", "trace", "retrieval",
+                "k_max", "agent_params", "retrieval_params", "times"):
+        assert key in d
+    assert len(d["axes"]) == d["selection"].best_n_components == len(d["gmm"].weights_)
+    assert len(d["agent"].strokes) == len(strokes) == len(d["retrieval"])
+    used = sorted(a for s in d["agent"].strokes for a in s.axes)
+    assert used == list(range(len(d["axes"])))  # every component in exactly one stroke
+    assert d["k_max"] == min(default_k_max(len(d["gmm_points"])), len(d["gmm_points"]) // 3)
+    assert [tuple(s.components) for s in strokes] == [tuple(d["axes"][a].index for a in s.axes)
+                                                      for s in d["agent"].strokes]
+
+
+def test_deterministic_for_a_seed(two_bars, run):
+    again, _ = extract_thesis(two_bars, random_state=0)
+    assert len(again) == len(run[0])
+    for a, b in zip(again, run[0]):
+        np.testing.assert_array_equal(a.points, b.points)
+        np.testing.assert_array_equal(a.widths, b.widths)
+
+
+def test_subsampling_and_parameters(two_bars):
+    strokes, d = extract_thesis(two_bars, random_state=3, max_points=120, k_max=6, near=0.3,
+                                agent=AgentParams(wide_deg=50), spacing=2.0)
+    assert len(d["gmm_points"]) == 120 and len(d["points"]) > 120
+    assert d["k_max"] == 6 and d["agent_params"].near == 0.3 and d["agent_params"].wide_deg == 50
+    assert d["retrieval_params"].spacing == 2.0
+    assert all(s.widths.max() > 5 for s in strokes)
+
+
+def test_bad_parameters_name_the_valid_ones(two_bars):
+    with pytest.raises(InputError, match="valid names are") as exc:
+        extract_thesis(two_bars, nearr=0.2)
+    assert "near" in str(exc.value) and "k_max" in str(exc.value)
+    assert "near" in PARAMS and "spacing" in PARAMS
+    for bad in ({"k_max": 0}, {"max_points": 3}, {"strategy": "greedy"}, {"near": 0.9}):
+        with pytest.raises(InputError):
+            extract_thesis(two_bars, **bad)
+
+
+def test_too_few_points_is_an_input_error():
+    img = page()
+    img[100:103, 100:103] = 0
+    with pytest.raises(InputError):
+        extract_thesis(load_character(img))
