@@ -98,12 +98,16 @@ class AgentParams:
         An end point is "in the Gaussian distribution of the current component"
         when its Mahalanobis distance to it is at most this (2 = the 2-sigma
         ellipse the axes are drawn to).
-    gaussian_min_std : float
+    gaussian_min_std : float or None
         Standard deviation floor in px added to the current component's
         covariance for that test (``Sigma + s^2 I``).  Skeleton points are pixel
         centres: a stroke lying along a pixel row gives a component with
         (almost) zero spread across it, and without a floor every point half
-        a pixel off that row would be "infinitely far" from it.
+        a pixel off that row would be "infinitely far" from it.  None = 1 px
+        here; :func:`callitools.thesis.extract_thesis` replaces None by the
+        median ink radius divided by ``gaussian_mahalanobis``, so that an end
+        point counts as "in the Gaussian" when it lies within the ink band
+        around the component.
     intersect_tol : float
         Axis segments count as extended by this many px when testing for an
         intersection (0 = strict).
@@ -118,17 +122,22 @@ class AgentParams:
     far: float = 0.5
     narrow_deg: float = 30.0
     gaussian_mahalanobis: float = 2.0
-    gaussian_min_std: float = 1.0
+    gaussian_min_std: float | None = None
     intersect_tol: float = 0.0
     start: str = "top"
     direction: str = "first_pass"
+
+    @property
+    def min_std(self) -> float:
+        """``gaussian_min_std``, or 1 px when it is None."""
+        return 1.0 if self.gaussian_min_std is None else float(self.gaussian_min_std)
 
     def __post_init__(self) -> None:
         if not (0 <= self.near <= self.far):
             raise InputError(f"AgentParams needs 0 <= near <= far, got near={self.near}, far={self.far}")
         if not (0 <= self.narrow_deg <= 90 and 0 <= self.wide_deg <= 90):
             raise InputError("AgentParams angles must lie in [0, 90] degrees")
-        if min(self.gaussian_mahalanobis, self.gaussian_min_std, self.intersect_tol) < 0:
+        if min(self.gaussian_mahalanobis, self.min_std, self.intersect_tol) < 0:
             raise InputError("AgentParams gaussian_mahalanobis, gaussian_min_std and intersect_tol must be >= 0")
         if self.start not in ("top", "bottom"):
             raise InputError(f"AgentParams.start must be 'top' or 'bottom', got {self.start!r}")
@@ -270,7 +279,7 @@ def candidates_at(axes: list[MajorAxis], current: int, end: int, flags: NDArray[
     ce = cur.endpoints
     here = ce[end]
     length = cur.length
-    cov = cur.covariance + params.gaussian_min_std**2 * np.eye(2)
+    cov = cur.covariance + params.min_std**2 * np.eye(2)
     inter, gauss = [], []
     for j, other in enumerate(axes):
         if j == current:

@@ -57,9 +57,9 @@ class RenderParams:
         Bounds of that distance, pixels.
     """
 
-    spacing_fraction: float = 0.3
+    spacing_fraction: float = 0.35
     min_spacing: float = 0.5
-    max_spacing: float = 2.0
+    max_spacing: float = 3.0
 
 
 RENDER = RenderParams()
@@ -305,39 +305,53 @@ def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *
     if not np.any(ok):
         return None
     cen, rr, hd = st.centers[ok], st.r[ok], st.heading[ok] + brush.rotation
-    half = np.ceil(rr * brush.extent + 1.0).astype(int)
-    c0 = max(int(np.floor((cen[:, 0] - half).min())), 0)
-    r0 = max(int(np.floor((cen[:, 1] - half).min())), 0)
-    c1 = min(int(np.ceil((cen[:, 0] + half).max())) + 1, w)
-    r1 = min(int(np.ceil((cen[:, 1] + half).max())) + 1, h)
+    half = np.ceil(rr * brush.extent + 0.5).astype(int)  # + 0.5: the anti-aliased rim
+    icx, icy = np.rint(cen[:, 0]).astype(int), np.rint(cen[:, 1]).astype(int)
+    # the stroke's window in the image, and a local canvas padded so that no stamp needs clipping
+    c0, r0 = max(int((icx - half).min()), 0), max(int((icy - half).min()), 0)
+    c1, r1 = min(int((icx + half).max()) + 1, w), min(int((icy + half).max()) + 1, h)
     if c1 <= c0 or r1 <= r0:
         return None
-    lw = c1 - c0
-    cov = np.zeros((r1 - r0) * lw)
+    pad = int(half.max())
+    oc, orow = int((icx - half).min()) - pad, int((icy - half).min()) - pad  # canvas origin in the image
+    lw = int((icx + half).max()) + pad + 1 - oc
+    lh = int((icy + half).max()) + pad + 1 - orow
+    cov = np.zeros(lh * lw, dtype=np.float32)
+    base = (icy - orow) * lw + (icx - oc)  # flat canvas index of each stamp's centre pixel
+    fx = (icx - cen[:, 0]).astype(np.float32)  # centre pixel minus the exact centre
+    fy = (icy - cen[:, 1]).astype(np.float32)
     round_brush = isinstance(brush, Round)
+    scale = np.float32(_LUT_SIZE / (2 * np.pi))
+    table = brush._lut[1].astype(np.float32)
     for k in np.unique(half):
-        sel = half == k
+        sel = np.flatnonzero(half == k)
         o = np.arange(-k, k + 1)
         oy, ox = np.meshgrid(o, o, indexing="ij")
-        ox, oy = ox.ravel(), oy.ravel()
-        cx, cy = cen[sel, 0], cen[sel, 1]
-        px = np.rint(cx).astype(int)[:, None] + ox[None, :]
-        py = np.rint(cy).astype(int)[:, None] + oy[None, :]
-        inside = (px >= c0) & (px < c1) & (py >= r0) & (py < r1)
-        dx = (px - cx[:, None]).astype(np.float32)
-        dy = (py - cy[:, None]).astype(np.float32)
+        off = (oy * lw + ox).ravel()
+        dx = ox.ravel().astype(np.float32)[None, :] + fx[sel, None]
+        dy = oy.ravel().astype(np.float32)[None, :] + fy[sel, None]
         d = np.hypot(dx, dy)
-        rk = rr[sel][:, None].astype(np.float32)
+        rk = rr[sel, None].astype(np.float32)
         if round_brush:
             bound = rk
         else:
-            phi = np.arctan2(dy, dx) - hd[sel][:, None].astype(np.float32)
-            bound = brush.radius(phi) * rk
-        val = np.clip(bound - d + 0.5, 0.0, 1.0) if antialias else (d <= bound).astype(np.float32)
-        m = inside & (val > 0)
-        idx = (py[m] - r0) * lw + (px[m] - c0)
-        np.maximum.at(cov, idx, val[m])
-    return Layer(r0, r1, c0, c1, cov.reshape(r1 - r0, lw))
+            a = np.arctan2(dy, dx)
+            a -= hd[sel, None].astype(np.float32)
+            a *= scale
+            a += np.float32(_LUT_SIZE / 2)
+            bound = np.take(table[:-1], np.rint(a).astype(np.intp), mode="wrap")
+            bound *= rk
+        if antialias:
+            val = bound - d
+            val += np.float32(0.5)
+            np.clip(val, 0.0, 1.0, out=val)
+        else:
+            val = (d <= bound).astype(np.float32)
+        idx = base[sel, None] + off[None, :]
+        m = val > 0
+        np.maximum.at(cov, idx[m], val[m])
+    cov = cov.reshape(lh, lw)[r0 - orow: r1 - orow, c0 - oc: c1 - oc].astype(np.float64)
+    return Layer(r0, r1, c0, c1, cov)
 
 
 def _as_arrays(stroke: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

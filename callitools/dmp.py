@@ -100,7 +100,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from .errors import InputError
 
-__all__ = ["DMP", "DMPParams", "plot_canonical_system", "plot_basis_functions", "plot_rollout"]
+__all__ = [
+    "DMP", "DMPParams", "example_trajectory", "phase", "basis", "lwr_weights", "lstsq_weights",
+    "plot_canonical_system", "plot_basis_functions", "plot_rollout", "plot_timecourse",
+]
 
 
 @dataclass(frozen=True)
@@ -251,6 +254,7 @@ class _Grid:
     decay: NDArray[np.float64]   # (n,) exp(-omega s)
     r_z: NDArray[np.float64]     # (n,) response to the input z(s)
     R: NDArray[np.float64]       # (n, n_basis) response to psi_n(z) z, i.e. to theta_n = 1
+    G: NDArray[np.float64]       # (n, 4 + n_basis) = [decay, s decay, step, r_z, R]: rollout = G @ coefficients
 
 
 def _foh_filter(h: float, omega: float) -> tuple[NDArray, NDArray, NDArray]:
@@ -304,7 +308,9 @@ def _make_grid(s_out: NDArray[np.float64], params: DMPParams) -> _Grid:
         w = ((s_out - s_fine[idx]) / h)[:, None]
         resp = (1.0 - w) * resp[idx] + w * resp[idx + 1]
     decay = np.exp(-omega * s_out)
-    return _Grid(s=s_out, step=1.0 - (1.0 + omega * s_out) * decay, decay=decay, r_z=resp[:, 0], R=resp[:, 1:])
+    step = 1.0 - (1.0 + omega * s_out) * decay
+    G = np.column_stack([decay, s_out * decay, step, resp])
+    return _Grid(s=s_out, step=step, decay=decay, r_z=resp[:, 0], R=resp[:, 1:], G=G)
 
 
 # ----------------------------------------------------------------------------- the DMP
@@ -399,11 +405,11 @@ class DMP:
         if method == "lwr":
             self.weights_ = lwr_weights(z, psi, f_ref)
         else:
-            Phi = psi * z[:, None]
-            self.weights_ = np.linalg.lstsq(Phi, f_ref, rcond=None)[0]
+            self.weights_ = lstsq_weights(z, psi, f_ref)
         self.t_, self.duration_ = t, T
         self.y0_, self.goal_, self.v0_ = y0, g, dY[0].copy()
         self.f_ref_, self.demo_ = f_ref, Y
+        self._demo_key = (s.size, hash(s.tobytes()))
         return self
 
     # ------------------------------------------------------------------ parameters for RL
@@ -470,6 +476,8 @@ class DMP:
 
     # ------------------------------------------------------------------ rollouts
     def _grid(self, t: ArrayLike | None, duration: float | None) -> tuple[_Grid, NDArray[np.float64]]:
+        if t is None and duration is None and self._demo_key in self._cache:  # the fast path of RL
+            return self._cache[self._demo_key], self.t_
         if t is None:
             t = self.t_
         else:
@@ -499,14 +507,23 @@ class DMP:
         A[ok] = (g - y0)[ok] / span_demo[ok]
         return A
 
-    def _base(self, grid: _Grid, y0: NDArray, g: NDArray, A: NDArray) -> NDArray[np.float64]:
-        """Everything but the forcing term: start, initial velocity, goal and the moving attractor."""
+    def _coefficients(self, y0: NDArray, g: NDArray, A: NDArray, W: NDArray) -> NDArray[np.float64]:
+        """Coefficients of ``grid.G``, shape (4 + n_basis, d) (or (m, 4 + n_basis, d) for a batch of W).
+
+        The rollout is the sum of closed-form terms and the forcing response::
+
+            y(s) = y0 e^{-w s} + (A v0 + w y0) s e^{-w s}       free motion from (y0, A v0), w = alpha / 2
+                 + g (1 - (1 + w s) e^{-w s})                   the spring towards the goal
+                 - alpha beta (g - y0) r_z(s)                   the moving attractor (Hoffmann term)
+                 + sum_n R_n(s) A theta_n                       the forcing term
+        """
         p = self.params
-        omega = p.alpha / 2.0
-        v0 = A * self.v0_
-        free = (y0[None, :] + (v0 + omega * y0)[None, :] * grid.s[:, None]) * grid.decay[:, None]
-        k = p.alpha * p.beta
-        return free + grid.step[:, None] * g[None, :] - k * grid.r_z[:, None] * (g - y0)[None, :]
+        omega, k = p.alpha / 2.0, p.alpha * p.beta
+        head = np.stack([y0, A * self.v0_ + omega * y0, g, -k * (g - y0)])  # (4, d)
+        WA = W * A
+        if WA.ndim == 2:
+            return np.vstack([head, WA])
+        return np.concatenate([np.broadcast_to(head, (WA.shape[0],) + head.shape), WA], axis=1)
 
     def rollout(
         self,
@@ -547,7 +564,7 @@ class DMP:
         g = _as_point(goal, self.n_dims, "goal", self.goal_)
         A = self._amplitude(y0, g, scale)
         W = self.weights_ if theta is None else self._weights_from_theta(theta)
-        return self._base(grid, y0, g, A) + grid.R @ (W * A[None, :])
+        return grid.G @ self._coefficients(y0, g, A, W)
 
     def rollout_batch(
         self,
@@ -580,9 +597,11 @@ class DMP:
         y0 = _as_point(y0, d, "y0", self.y0_)
         g = _as_point(goal, d, "goal", self.goal_)
         A = self._amplitude(y0, g, scale)
-        W = thetas.reshape(-1, d, N) * A[None, :, None]  # (m, d, N)
-        forced = np.einsum("nk,mdk->mnd", grid.R, W, optimize=True)
-        return self._base(grid, y0, g, A)[None] + forced
+        W = thetas.reshape(-1, d, N).transpose(0, 2, 1)  # (m, N, d)
+        C = self._coefficients(y0, g, A, W)                # (m, 4 + N, d)
+        m = C.shape[0]
+        flat = grid.G @ C.transpose(1, 0, 2).reshape(C.shape[1], m * d)  # one matrix product for the batch
+        return flat.reshape(-1, m, d).transpose(1, 0, 2)
 
     # ------------------------------------------------------------------ helpers
     def phase(self, t: ArrayLike | None = None, duration: float | None = None) -> NDArray[np.float64]:
@@ -634,6 +653,67 @@ def lwr_weights(z: ArrayLike, psi: ArrayLike, f_ref: ArrayLike) -> NDArray[np.fl
     return num / np.maximum(den, np.finfo(float).tiny)[:, None]
 
 
+def lstsq_weights(z: ArrayLike, psi: ArrayLike, f_ref: ArrayLike, ridge: float = 1e-10) -> NDArray[np.float64]:
+    """Global least squares ``min ||Phi theta - f_ref||^2`` with ``Phi_tn = psi_n(z_t) z_t``.
+
+    Solved by the normal equations ``(Phi^T Phi + lambda I) theta = Phi^T f_ref``
+    with a tiny ridge ``lambda = ridge * mean(diag(Phi^T Phi))`` that keeps the
+    system invertible when there are fewer samples than basis functions (a
+    30 x 30 solve: faster than an SVD and it does not fight over BLAS threads).
+
+    Returns
+    -------
+    theta : ndarray, shape (n_basis, d)
+    """
+    z = np.asarray(z, dtype=float)
+    Phi = np.asarray(psi, dtype=float) * z[:, None]
+    G = Phi.T @ Phi
+    G[np.diag_indices_from(G)] += ridge * max(float(np.mean(np.diag(G))), np.finfo(float).tiny)
+    return np.linalg.solve(G, Phi.T @ np.asarray(f_ref, dtype=float))
+
+
+def example_trajectory(kind: str = "sweep", n: int = 300, duration: float = 1.0
+                       ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Small demonstrations for notebooks and tests, in pixels (x right, y down).
+
+    Parameters
+    ----------
+    kind : {"sweep", "circle", "box"}
+        ``"sweep"``: a bent brush stroke with columns x, y, width (3-D);
+        ``"circle"``: the closed circle of ㅇ (2-D, start == goal);
+        ``"box"``: the closed square of ㅁ at constant speed, with corners (2-D).
+    n : int
+        Number of samples.
+    duration : float
+        Seconds.
+
+    Returns
+    -------
+    t : ndarray, shape (n,)
+    Y : ndarray, shape (n, 3) or (n, 2)
+    """
+    if n < 2:
+        raise InputError(f"n must be at least 2, got {n}")
+    t = np.linspace(0.0, duration, n)
+    s = t / duration
+    if kind == "sweep":
+        x = 40 + 120 * s + 15 * np.sin(2 * np.pi * s)
+        y = 60 + 35 * np.sin(np.pi * s) ** 2 + 20 * s
+        w = 6 + 4 * np.sin(np.pi * s)
+        return t, np.column_stack([x, y, w])
+    if kind == "circle":
+        return t, np.column_stack([128 + 50 * np.sin(2 * np.pi * s), 128 - 50 * np.cos(2 * np.pi * s)])
+    if kind == "box":
+        corners = np.array([[78.0, 78.0], [178.0, 78.0], [178.0, 178.0], [78.0, 178.0], [78.0, 78.0]])
+        u = np.minimum(4 * s, 4 - 1e-12)
+        side = np.floor(u).astype(int)
+        frac = (u - side)[:, None]
+        Y = corners[side] * (1 - frac) + corners[side + 1] * frac
+        Y[-1] = corners[0]
+        return t, Y
+    raise InputError(f"kind must be 'sweep', 'circle' or 'box', got {kind!r}")
+
+
 # ----------------------------------------------------------------------------- plots
 def plot_canonical_system(dmp: DMP | DMPParams | None = None, ax: Any = None, n: int = 300) -> Any:
     """Phase ``z`` over normalized time and the basis functions ``psi_n`` (dashed): returns the axes."""
@@ -679,18 +759,22 @@ def plot_basis_functions(dmp: DMP | DMPParams | None = None, ax: Any = None, n: 
 
 
 def plot_rollout(dmp: DMP, Y: ArrayLike | None = None, ax: Any = None, dims: tuple[int, int] = (0, 1),
-                 invert_y: bool = True, label: str = "rollout", **rollout_kw: Any) -> Any:
+                 invert_y: bool = True, label: str = "rollout", demo: bool | None = None, **rollout_kw: Any) -> Any:
     """Demonstration (grey) and a rollout (``Y`` or ``dmp.rollout(**rollout_kw)``) in the plane ``dims``.
 
     With one-dimensional data the dimension is plotted over time instead.
-    ``invert_y`` draws image coordinates (y down), as for strokes.
+    ``invert_y`` draws image coordinates (y down), as for strokes.  ``demo``:
+    draw the demonstration (default: only on axes that have no lines yet, so
+    several rollouts can share one axes).
     """
     from ._plot import get_ax
 
     dmp._check_fitted()
     ax = get_ax(ax)
+    if demo is None:
+        demo = not ax.lines
     Y = dmp.rollout(**rollout_kw) if Y is None else np.asarray(Y, dtype=float)
-    ref = dmp.demo_
+    ref = dmp.demo_ if demo else None
     if Y.shape[1] == 1:
         if ref is not None:
             ax.plot(dmp.t_, ref[:, 0], color="0.6", lw=4, label="demonstration")
@@ -706,5 +790,25 @@ def plot_rollout(dmp: DMP, Y: ArrayLike | None = None, ax: Any = None, dims: tup
         ax.set_aspect("equal", adjustable="datalim")
         if invert_y and not ax.yaxis_inverted():
             ax.invert_yaxis()
+    ax.legend()
+    return ax
+
+
+def plot_timecourse(dmp: DMP, factors: ArrayLike = (1.0, 2.0), dim: int = 0, ax: Any = None) -> Any:
+    """Temporal scaling: dimension ``dim`` over real time for durations ``factor * T``.
+
+    The same path executed more slowly: the curves are stretched copies of each other.
+    """
+    from ._plot import get_ax
+
+    dmp._check_fitted()
+    ax = get_ax(ax)
+    T, t0 = dmp.duration_, dmp.t_[0]
+    ax.plot(dmp.t_ - t0, dmp.demo_[:, dim], color="0.6", lw=4, label="demonstration")
+    for f in np.atleast_1d(np.asarray(factors, dtype=float)):
+        t = np.linspace(0.0, f * T, max(2, int(round(f * dmp.t_.size))))
+        ax.plot(t, dmp.rollout(t)[:, dim], lw=1.5, label=f"duration {f:g} T")
+    ax.set_xlabel("time  [s]")
+    ax.set_ylabel(f"dimension {dim}")
     ax.legend()
     return ax

@@ -5,7 +5,11 @@
 default extractor (``method="default"``, see :mod:`callitools.strokegraph`).
 
 It also satisfies the strokebench contract
-(``strokebench.py eval --extractor callitools.extract:extract_strokes``).
+(``strokebench.py eval --extractor callitools.extract:extract_strokes``; the
+thesis method is ``--extractor callitools.thesis:strokebench_extract``).
+
+Stroke order: ``"default"`` returns the writing order; the thesis gives none,
+so ``"thesis"`` returns the order in which its agent found the strokes.
 """
 from __future__ import annotations
 

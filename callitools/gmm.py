@@ -295,6 +295,46 @@ class EMStep:
     resp: NDArray[np.float64] = field(repr=False)
 
 
+@dataclass(frozen=True, eq=False)
+class _EMRun:
+    weights: NDArray[np.float64]
+    means: NDArray[np.float64]
+    covariances: NDArray[np.float64]
+    converged: bool
+    n_iter: int
+    lower_bound: float
+    lower_bounds: list[float]
+    history: list[EMStep] | None
+
+
+def _run_em(X: NDArray[np.float64], w: NDArray[np.float64], m: NDArray[np.float64], c: NDArray[np.float64],
+            reg_covar: float, tol: float, max_iter: int, record: bool) -> _EMRun:
+    """The EM loop (E-step, M-step, stop when the mean log-likelihood changes by less than ``tol``).
+
+    The order of the steps is exactly scikit-learn's, so both agree to rounding.
+    """
+    history: list[EMStep] = []
+    lower_bounds: list[float] = []
+    lower_bound = -np.inf
+    converged = False
+    n_iter = 0
+    for n_iter in range(1, max_iter + 1):  # noqa: B007 (n_iter is used after the loop)
+        prev = lower_bound
+        resp, log_prob = e_step(X, w, m, c)  # Eq. 2.7
+        lower_bound = float(log_prob.mean())  # Eq. 2.4 / n, of the parameters before this M-step
+        lower_bounds.append(lower_bound)
+        if record:
+            history.append(EMStep(n_iter - 1, lower_bound, w, m, c, resp))
+        w, m, c = m_step(X, resp, reg_covar)  # Eqs. 2.8-2.10
+        if abs(lower_bound - prev) < tol:
+            converged = True
+            break
+    if record:  # the final parameters, with their own log-likelihood
+        resp, log_prob = e_step(X, w, m, c)
+        history.append(EMStep(n_iter, float(log_prob.mean()), w, m, c, resp))
+    return _EMRun(w, m, c, converged, n_iter, lower_bound, lower_bounds, history if record else None)
+
+
 class GaussianMixture:
     """A mixture of Gaussians with full covariances, fitted by EM (Eqs. 2.1-2.10).
 
@@ -311,6 +351,8 @@ class GaussianMixture:
     init : {"kmeans++", "random"}, default "kmeans++"
         How to start when no parameters are given: k-means++ seeding and a short k-means
         (:func:`kmeans_init`), or random responsibilities.
+    n_init : int, default 1
+        Number of initializations; the fit with the highest ``lower_bound_`` is kept.
     random_state : int, numpy Generator or None
         Seed of the initialization.
     n_lloyd : int, default 10
@@ -345,16 +387,17 @@ class GaussianMixture:
     Thesis sections 2.1 and 2.2; scikit-learn ``sklearn.mixture.GaussianMixture``.
     """
 
-    _HYPERPARAMETERS = ("n_components", "reg_covar", "max_iter", "tol", "init", "random_state", "n_lloyd")
+    _HYPERPARAMETERS = ("n_components", "reg_covar", "max_iter", "tol", "init", "n_init", "random_state", "n_lloyd")
 
     def __init__(self, n_components: int = 1, *, reg_covar: float = 1e-6, max_iter: int = 100, tol: float = 1e-3,
-                 init: str = "kmeans++", random_state: int | np.random.Generator | None = None,
+                 init: str = "kmeans++", n_init: int = 1, random_state: int | np.random.Generator | None = None,
                  n_lloyd: int = 10) -> None:
         self.n_components = n_components
         self.reg_covar = reg_covar
         self.max_iter = max_iter
         self.tol = tol
         self.init = init
+        self.n_init = n_init
         self.random_state = random_state
         self.n_lloyd = n_lloyd
 
@@ -383,6 +426,8 @@ class GaussianMixture:
             raise InputError(f"tol must be a finite number >= 0, got {self.tol!r}")
         if isinstance(self.max_iter, bool) or not isinstance(self.max_iter, (int, np.integer)) or self.max_iter < 0:
             raise InputError(f"max_iter must be an integer >= 0, got {self.max_iter!r}")
+        if isinstance(self.n_init, bool) or not isinstance(self.n_init, (int, np.integer)) or self.n_init < 1:
+            raise InputError(f"n_init must be an integer >= 1, got {self.n_init!r}")
         if self.init not in ("kmeans++", "random"):
             raise InputError(f"init must be 'kmeans++' or 'random', got {self.init!r}")
 
@@ -429,15 +474,7 @@ class GaussianMixture:
             Keep every iteration in ``history_`` (for stepping through EM in a notebook).
         """
         self._check_hyperparameters()
-        if init_params is None:
-            K = int(self.n_components)
-            X = check_data(X, n_components=K)
-            rng = np.random.default_rng(self.random_state)
-            if self.init == "kmeans++":
-                w, m, c = kmeans_init(X, K, rng, n_lloyd=self.n_lloyd, reg_covar=self.reg_covar)
-            else:
-                w, m, c = random_init(X, K, rng, reg_covar=self.reg_covar)
-        else:
+        if init_params is not None:
             w, m, c = check_params(*init_params)
             if w.shape[0] != self.n_components:
                 raise InputError(
@@ -445,37 +482,30 @@ class GaussianMixture:
                     "make them agree (or use GaussianMixture.from_params)"
                 )
             X = check_data(X, n_components=w.shape[0], n_features=m.shape[1])
-        self._em(X, w, m, c, record)
+            self._set_fit(_run_em(X, w, m, c, self.reg_covar, self.tol, self.max_iter, record))
+            return self
+        K = int(self.n_components)
+        X = check_data(X, n_components=K)
+        rng = np.random.default_rng(self.random_state)
+        best = None
+        for _ in range(self.n_init):  # several starts: keep the one with the highest lower bound (as sklearn)
+            if self.init == "kmeans++":
+                w, m, c = kmeans_init(X, K, rng, n_lloyd=self.n_lloyd, reg_covar=self.reg_covar)
+            else:
+                w, m, c = random_init(X, K, rng, reg_covar=self.reg_covar)
+            run = _run_em(X, w, m, c, self.reg_covar, self.tol, self.max_iter, record)
+            if best is None or run.lower_bound > best.lower_bound:
+                best = run
+        self._set_fit(best)
         return self
 
-    def _em(self, X: NDArray[np.float64], w: NDArray[np.float64], m: NDArray[np.float64], c: NDArray[np.float64],
-            record: bool) -> None:
-        """The EM loop, exactly as scikit-learn orders it (so both agree to rounding)."""
-        history: list[EMStep] = []
-        lower_bounds: list[float] = []
-        lower_bound = -np.inf
-        converged = False
-        n_iter = 0
-        for n_iter in range(1, self.max_iter + 1):  # noqa: B007 (n_iter is used after the loop)
-            prev = lower_bound
-            resp, log_prob = e_step(X, w, m, c)
-            lower_bound = float(log_prob.mean())
-            lower_bounds.append(lower_bound)
-            if record:
-                history.append(EMStep(n_iter - 1, lower_bound, w, m, c, resp))
-            w, m, c = m_step(X, resp, self.reg_covar)
-            if abs(lower_bound - prev) < self.tol:
-                converged = True
-                break
-        if record:  # the final parameters, with their own log-likelihood
-            resp, log_prob = e_step(X, w, m, c)
-            history.append(EMStep(n_iter, float(log_prob.mean()), w, m, c, resp))
-        self._set_state(w, m, c)
-        self.converged_ = converged
-        self.n_iter_ = n_iter
-        self.lower_bound_ = lower_bound
-        self.lower_bounds_ = lower_bounds
-        self.history_ = history if record else None
+    def _set_fit(self, run: _EMRun) -> None:
+        self._set_state(run.weights, run.means, run.covariances)
+        self.converged_ = run.converged
+        self.n_iter_ = run.n_iter
+        self.lower_bound_ = run.lower_bound
+        self.lower_bounds_ = run.lower_bounds
+        self.history_ = run.history
 
     def fit_predict(self, X: ArrayLike, y: Any = None) -> NDArray[np.intp]:
         """Fit, then return the most likely component of every sample."""
@@ -634,7 +664,8 @@ class Selection:
 
 def select_n_components(X: ArrayLike, k_max: int, *, strategy: str = "merge",
                         random_state: int | np.random.Generator | None = None, reg_covar: float = 1e-6,
-                        tol: float = 1e-3, max_iter: int = 100, init: str = "kmeans++") -> Selection:
+                        tol: float = 1e-3, max_iter: int = 100, init: str = "kmeans++",
+                        n_init: int = 3) -> Selection:
     """Choose the number of components by BIC (Eq. 2.11), as in section 3.3.
 
     ``strategy="merge"`` (the thesis): fit ``k_max`` components, record the BIC, merge the
@@ -655,6 +686,12 @@ def select_n_components(X: ArrayLike, k_max: int, *, strategy: str = "merge",
         Seed of the initializations.
     reg_covar, tol, max_iter, init
         Passed to every :class:`GaussianMixture`.
+    n_init : int, default 3
+        Initializations of every fit from scratch (the ``k_max`` fit for ``"merge"``, every K
+        for ``"independent"``); the one with the highest likelihood is kept. EM on skeleton
+        pixels has many local optima (components that lock onto straight pixel rows score very
+        high), so the best of a few starts gives a steadier BIC curve; warm-started refits
+        after a merge need only one.
 
     Returns
     -------
@@ -671,9 +708,9 @@ def select_n_components(X: ArrayLike, k_max: int, *, strategy: str = "merge",
     merges: list[tuple[int, int]] = []
     if strategy == "independent":
         for k in range(1, k_max + 1):
-            models[k] = GaussianMixture(k, random_state=rng, **hyper).fit(X)
+            models[k] = GaussianMixture(k, n_init=n_init, random_state=rng, **hyper).fit(X)
     else:
-        gm = GaussianMixture(k_max, random_state=rng, **hyper).fit(X)
+        gm = GaussianMixture(k_max, n_init=n_init, random_state=rng, **hyper).fit(X)
         models[k_max] = gm
         for k in range(k_max - 1, 0, -1):
             cost = merge_costs(*gm.params)

@@ -68,13 +68,15 @@ class ImageParams:
         Smallest side (px) that can hold a stroke.
     min_contrast : float
         A page whose gray levels span less than this (in [0, 1]) is blank.
-    speck_fraction, min_speck_px : float, int
-        Ink components smaller than ``max(min_speck_px, speck_fraction * H * W)``
-        pixels are specks and removed (20 px on a 256 x 256 page).
-    hole_fraction, min_hole_px : float, int
-        Holes in the ink up to ``max(min_hole_px, hole_fraction * H * W)`` pixels
-        are pinholes and filled (6 px on a 256 x 256 page); the counters of ㅇ
-        or 口 are far larger.
+    speck_fraction, speck_of_largest, min_speck_px : float, float, int
+        Ink components of at most ``max(min_speck_px, min(speck_fraction * H * W,
+        speck_of_largest * A))`` pixels, ``A`` the largest component's area, are
+        specks and removed (20 px on a 256 x 256 page; a small character on a
+        big page keeps its small strokes).
+    hole_fraction, hole_of_ink, min_hole_px : float, float, int
+        Holes in the ink of at most ``max(min_hole_px, min(hole_fraction * H * W,
+        hole_of_ink * I))`` pixels, ``I`` the ink area, are pinholes and filled
+        (6 px on a 256 x 256 page); the counters of ㅇ or 口 are far larger.
     max_ink_fraction : float
         More ink than this fraction of the page is not a character on paper.
     max_components : int
@@ -93,8 +95,10 @@ class ImageParams:
     min_side: int = 16
     min_contrast: float = 0.1
     speck_fraction: float = 3e-4
+    speck_of_largest: float = 0.02
     min_speck_px: int = 4
     hole_fraction: float = 1e-4
+    hole_of_ink: float = 0.002
     min_hole_px: int = 2
     max_ink_fraction: float = 0.6
     max_components: int = 64
@@ -231,7 +235,7 @@ def _open_path(path: Path, params: ImageParams) -> NDArray[np.float64]:
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)
             with Image.open(path) as im:  # lazy: reads the header only
                 _check_size(im.width, im.height, params, what=str(path))
-                return _pil_to_array(im, name=str(path))
+                return _pil_to_array(_upright(im), name=str(path))
     except UnidentifiedImageError as exc:
         raise ImageError(f"{path} is not an image file Pillow can read: pass a PNG, JPEG, BMP, TIFF or GIF") from exc
     except Image.DecompressionBombError as exc:
@@ -249,6 +253,17 @@ def _open_path(path: Path, params: ImageParams) -> NDArray[np.float64]:
             f"{path} is damaged or truncated and cannot be decoded ({type(exc).__name__}: {exc}): "
             "save or download it again"
         ) from exc
+
+
+def _upright(im: Any) -> Any:
+    """Apply a photo's EXIF orientation tag (phones store portrait shots sideways)."""
+    from PIL import ImageOps
+
+    try:
+        orientation = im.getexif().get(0x0112, 1)
+    except _DECODE_ERRORS:
+        return im
+    return ImageOps.exif_transpose(im) if orientation not in (None, 1) else im
 
 
 def _pil_to_array(im: Any, name: str = "the image") -> NDArray[np.float64]:
@@ -433,30 +448,51 @@ def binarize(gray: ArrayLike, threshold: float | None = None) -> NDArray[np.bool
     return g < float(threshold)
 
 
-def _speck_size(shape: tuple[int, ...], params: ImageParams) -> int:
-    return int(max(params.min_speck_px, params.speck_fraction * shape[0] * shape[1]))
+def _component_sizes(mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """8-connected labels of the ink and the size of each label (index 0: paper)."""
+    from scipy.ndimage import label
+
+    labels, _ = label(mask, structure=np.ones((3, 3), dtype=bool))
+    return labels, np.bincount(labels.ravel())
 
 
-def _hole_size(shape: tuple[int, ...], params: ImageParams) -> int:
-    return int(max(params.min_hole_px, params.hole_fraction * shape[0] * shape[1]))
+def speck_size(mask: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS,
+               sizes: NDArray[np.intp] | None = None) -> int:
+    """Largest ink component (px) that :func:`clean` removes as a speck (:class:`ImageParams`)."""
+    if sizes is None:
+        sizes = _component_sizes(mask)[1]
+    largest = int(sizes[1:].max(initial=0))
+    page = params.speck_fraction * mask.shape[0] * mask.shape[1]
+    return int(max(params.min_speck_px, min(page, params.speck_of_largest * largest)))
+
+
+def hole_size(mask: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS) -> int:
+    """Largest hole in the ink (px) that :func:`clean` fills as a pinhole (:class:`ImageParams`)."""
+    page = params.hole_fraction * mask.shape[0] * mask.shape[1]
+    return int(max(params.min_hole_px, min(page, params.hole_of_ink * int(mask.sum()))))
 
 
 def remove_specks(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
     """Drop 8-connected ink components of at most ``max_size`` pixels."""
-    from scipy.ndimage import label
-
     mask = np.asarray(ink, dtype=bool)
-    labels, n = label(mask, structure=np.ones((3, 3), dtype=bool))
-    if n == 0:
+    labels, sizes = _component_sizes(mask)
+    if len(sizes) == 1:
         return mask.copy()
-    sizes = np.bincount(labels.ravel())
     keep = sizes > max_size
     keep[0] = False
     return keep[labels]
 
 
 def fill_holes(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
-    """Fill holes (4-connected paper enclosed by ink) of at most ``max_size`` pixels."""
+    """Fill holes in the ink of at most ``max_size`` pixels (pinholes).
+
+    Ink is 8-connected (as thinning sees it), so paper is 4-connected: a hole is
+    paper that no 4-connected path of paper joins to the page around the
+    character. That includes a pinhole inside a stroke (anti-aliasing, a scan)
+    and the one-pixel notch where two rasterized strokes meet at an angle
+    (paper touching the outside only diagonally): thinning would draw a small
+    loop around each.
+    """
     from scipy.ndimage import label
 
     mask = np.asarray(ink, dtype=bool)
@@ -472,32 +508,40 @@ def fill_holes(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
 
 
 def clean(ink: ArrayLike, params: ImageParams = DEFAULT_PARAMS) -> NDArray[np.bool_]:
-    """Remove specks and fill pinholes, both relative to the page size (:class:`ImageParams`)."""
+    """Remove specks and fill pinholes, relative to the page and the ink (:class:`ImageParams`)."""
     mask = np.asarray(ink, dtype=bool)
-    mask = remove_specks(mask, _speck_size(mask.shape, params))
-    return fill_holes(mask, _hole_size(mask.shape, params))
+    mask = remove_specks(mask, speck_size(mask, params))
+    return fill_holes(mask, hole_size(mask, params))
 
 
 def check_ink(ink: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS, *,
               polarity: str = "dark") -> None:
     """Refuse an ink mask that cannot be a character (:class:`ImageError` saying why)."""
-    from scipy.ndimage import label
 
     n_ink = int(ink.sum())
     if n_ink == 0:
         raise ImageError(
-            f"the page is empty: no ink left after removing specks of up to {_speck_size(ink.shape, params)} px "
+            f"the page is empty: no ink left after removing specks "
             f"(ink taken as {polarity} on {'light' if polarity == 'dark' else 'dark'} paper); "
             "pass an image with a character, or set ink='dark'/'light' if the colours were guessed wrong"
+        )
+    _, sizes = _component_sizes(ink)
+    largest, needed = int(sizes[1:].max()), int(max(4 * params.min_speck_px, params.speck_fraction * ink.size / 10))
+    if largest < needed:
+        raise ImageError(
+            f"the largest piece of ink has only {largest} px, too small to be a stroke on a page of "
+            f"{ink.shape[1]} x {ink.shape[0]} px (need at least {needed} px): is this an empty page with dirt on it?"
         )
     fraction = n_ink / ink.size
     if fraction > params.max_ink_fraction:
         raise ImageError(
             f"the page is almost all ink ({100 * fraction:.0f}% of the pixels, more than "
-            f"{100 * params.max_ink_fraction:.0f}%): this is not a character on paper; crop less tightly, "
-            "or pass ink='light' for white ink on a dark page"
+            f"{100 * params.max_ink_fraction:.0f}%, ink taken as {polarity}): this is not a character on paper; "
+            "crop less tightly, or pass "
+            + ("ink='dark' for dark ink on light paper" if polarity == "light" else
+               "ink='light' for white ink on a dark page")
         )
-    _, n = label(ink, structure=np.ones((3, 3), dtype=bool))
+    n = len(sizes) - 1
     if n > params.max_components:
         raise ImageError(
             f"the ink falls into {n} separate pieces (more than {params.max_components}) after removing specks: "
@@ -540,8 +584,28 @@ def thin(ink: ArrayLike, *, max_hole: int = 2, params: ImageParams = DEFAULT_PAR
         raise ImageError(f"thin needs a 2-D ink mask, got shape {mask.shape}")
     if max_hole > 0:
         mask = fill_holes(mask, max_hole)
-    p = _border_pad(mask, params)
-    return skeletonize(np.pad(mask, p, mode="edge"))[p:-p, p:-p]
+    return _on_ink_box(mask, lambda m: skeletonize(m).astype(bool), params, dtype=bool)
+
+
+def _on_ink_box(mask: NDArray[np.bool_], fn: Any, params: ImageParams, dtype: Any) -> NDArray[Any]:
+    """Apply ``fn`` to the ink's bounding box (plus a paper margin), edge-padded; 0 outside the box.
+
+    Thinning and the distance transform are local to the ink, so working on its
+    bounding box gives the same result as on the whole page, much faster on a
+    big scan with a small character. Where the box meets the page edge the ink
+    is extended outside (:func:`_border_pad`).
+    """
+    out = np.zeros(mask.shape, dtype=dtype)
+    rows, cols = np.nonzero(mask.any(axis=1))[0], np.nonzero(mask.any(axis=0))[0]
+    if len(rows) == 0:
+        return out
+    h, w = mask.shape
+    r0, r1 = max(rows[0] - 1, 0), min(rows[-1] + 2, h)
+    c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, w)
+    box = mask[r0:r1, c0:c1]
+    p = _border_pad(box, params)
+    out[r0:r1, c0:c1] = fn(np.pad(box, p, mode="edge"))[p:-p, p:-p]
+    return out
 
 
 def _border_pad(mask: NDArray[np.bool_], params: ImageParams) -> int:
@@ -583,8 +647,7 @@ def thickness_map(ink: ArrayLike, params: ImageParams = DEFAULT_PARAMS) -> NDArr
     from scipy.ndimage import distance_transform_edt
 
     mask = np.asarray(ink, dtype=bool)
-    p = _border_pad(mask, params)
-    return distance_transform_edt(np.pad(mask, p, mode="edge"))[p:-p, p:-p]
+    return _on_ink_box(mask, distance_transform_edt, params, dtype=np.float64)
 
 
 def _reduce(gray: NDArray[np.float64], max_size: int) -> tuple[NDArray[np.float64], float]:

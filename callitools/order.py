@@ -14,7 +14,9 @@ Direction of one stroke (:func:`orient_stroke`):
   strokes (丿, from the upper right to the lower left), right-falling strokes
   and dots (from the upper left to the lower right), and folds such as ㄱ
   (horizontal, then down) or ㄴ (down, then right), whose upper end is their
-  start.
+  start;
+- a closed stroke (ㅇ) starts at its top and goes counter-clockwise (first to
+  the left).
 
 Order of the strokes (:func:`order_strokes`):
 
@@ -66,6 +68,8 @@ class OrderParams:
     horizontal_deg : float
         A stroke whose chord is within this angle of the horizontal is a
         horizontal stroke (left to right).
+    closed_gap : float
+        A stroke whose ends are closer than this many ink widths is a ring.
     rising_deg : float
         A stroke rising to the right at less than this angle, and thicker at its
         lower-left end, is a rising stroke (提, left to right).
@@ -94,9 +98,14 @@ class OrderParams:
     corner_frac : float
         A top-right dot lies in this top fraction and right fraction of its
         group's box (rule 4).
+    edge_frac : float
+        A dot in the top ``corner_frac`` of the whole character and in this
+        right fraction of it is written last of all (rule 4; the top dot of
+        宀 or 户 lies further in and is written first).
     """
 
     horizontal_deg: float = 25.0
+    closed_gap: float = 1.0
     rising_deg: float = 50.0
     taper_ratio: float = 1.15
     same_row: float = 1.0
@@ -107,6 +116,7 @@ class OrderParams:
     runs_below: float = 1.5
     dot_length: float = 3.5
     corner_frac: float = 0.35
+    edge_frac: float = 0.2
 
 
 def _end_width(s: Stroke, at_start: bool) -> float:
@@ -139,8 +149,32 @@ def writing_start_first(s: Stroke, params: OrderParams = OrderParams()) -> bool:
     return dy > 0  # top to bottom
 
 
+def is_closed(s: Stroke, params: OrderParams = OrderParams()) -> bool:
+    """A closed stroke (a ring such as ㅇ): its ends meet and it is long."""
+    w = float(np.median(s.widths)) if len(s) and np.median(s.widths) > 0 else 1.0
+    return len(s) > 3 and bool(np.linalg.norm(s.end - s.start) <= params.closed_gap * w) and s.length > 4 * w
+
+
+def orient_ring(s: Stroke) -> Stroke:
+    """A closed stroke from its top point, counter-clockwise on the page (ㅇ: first to the left)."""
+    pts, wid = s.points, s.widths
+    if np.allclose(pts[0], pts[-1]):
+        pts, wid = pts[:-1], wid[:-1]
+    k = int(np.argmin(pts[:, 1]))
+    pts = np.vstack([pts[k:], pts[:k + 1]])
+    wid = np.concatenate([wid[k:], wid[:k + 1]])
+    # signed area with y down: negative = counter-clockwise as seen on the page
+    x, y = pts[:, 0], pts[:, 1]
+    area = 0.5 * float(np.sum(x[:-1] * y[1:] - x[1:] * y[:-1]))
+    if area > 0:
+        pts, wid = pts[::-1], wid[::-1]
+    return Stroke(pts, wid, s.components)
+
+
 def orient_stroke(s: Stroke, params: OrderParams = OrderParams()) -> Stroke:
-    """The stroke in writing direction (reversed if needed)."""
+    """The stroke in writing direction (reversed if needed; a ring starts at its top)."""
+    if is_closed(s, params):
+        return orient_ring(s)
     return s if writing_start_first(s, params) else s.reversed()
 
 
@@ -277,6 +311,26 @@ def touching(strokes: list[Stroke], dist: float) -> NDArray[np.bool_]:
     return out
 
 
+def bound_pairs(strokes: list[Stroke], width: float, params: OrderParams) -> NDArray[np.bool_]:
+    """``(n, n)`` bool: pairs that a cut must not separate (rule 1).
+
+    Strokes that start at one corner (rule 5) or cross (rule 3) belong to one
+    part of the character; strokes that merely touch (a bar of ㅕ touching ㅇ)
+    may lie in different parts.
+    """
+    n = len(strokes)
+    near = touching(strokes, params.touch * width)
+    out = np.zeros((n, n), bool)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if not near[i, j]:
+                continue
+            shared = np.linalg.norm(strokes[i].start - strokes[j].start) <= params.shared_start * width
+            crossed = crossing(strokes[i], strokes[j], width, params.cross_margin) is not None
+            out[i, j] = out[j, i] = shared or crossed
+    return out
+
+
 def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) -> list[int]:
     """Writing order of (already oriented) strokes.
 
@@ -292,7 +346,7 @@ def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) ->
     if not strokes:
         return []
     width = _typical_width(strokes)
-    touch = touching(strokes, params.touch * width)
+    touch = bound_pairs(strokes, width, params)
 
     def rec(idx: list[int], depth: int) -> list[int]:
         if len(idx) <= 1 or depth > 40:
@@ -303,18 +357,28 @@ def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) ->
                 return [k for grp in parts for k in rec(grp, depth + 1)]
         return _order_group(idx, strokes, width, params)
 
-    return rec(list(range(len(strokes))), 0)
+    # rule 4 for the whole character: a dot at its right edge, near the top, is written last
+    pts = np.vstack([s.points for s in strokes])
+    box = np.array([*pts.min(axis=0), *pts.max(axis=0)])
+    dots = [i for i, s in enumerate(strokes)
+            if len(strokes) > 2 and _is_top_right_dot(s, strokes, box, width, params, params.edge_frac)]
+    return rec([i for i in range(len(strokes)) if i not in dots], 0) + dots
 
 
 def _is_top_right_dot(s: Stroke, others: list[Stroke], box: NDArray[np.float64], width: float,
-                      params: OrderParams) -> bool:
-    """Rule 4: a free dot (丶, down to the right) in the top-right corner of its group (戈, 尤, 犬)."""
+                      params: OrderParams, right_frac: float | None = None) -> bool:
+    """Rule 4: a free dot (丶, down to the right) in the top-right corner of ``box`` (戈, 尤, 犬).
+
+    The dot's centre lies in the top ``corner_frac`` of the box and in its right
+    ``right_frac`` (``corner_frac`` if not given).
+    """
+    right = params.corner_frac if right_frac is None else right_frac
     d = s.end - s.start
     if s.length > params.dot_length * width or not (d[0] > 0 and d[1] > 0):
         return False
     c = s.points.mean(axis=0)
     w, h = box[2] - box[0], box[3] - box[1]
-    if w <= 0 or h <= 0 or c[0] < box[0] + (1 - params.corner_frac) * w or c[1] > box[1] + params.corner_frac * h:
+    if w <= 0 or h <= 0 or c[0] < box[0] + (1 - right) * w or c[1] > box[1] + params.corner_frac * h:
         return False
     for o in others:
         if o is s:

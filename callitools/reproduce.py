@@ -32,7 +32,7 @@ Design choices (documented, not in the thesis)
 - *Degenerate strokes* (fewer than two points, under a pixel long, or without
   width) are drawn as extracted and not learned; their indices are in
   ``Reproduction.skipped``. NaN or infinite points raise :class:`InputError`;
-  a rollout with NaN parameters scores ``-inf`` and is never kept.
+  a rollout with NaN parameters scores -1 (the lowest correlation) and is never kept.
 """
 from __future__ import annotations
 
@@ -85,10 +85,10 @@ class LearnParams:
         Strokes shorter than this (pixels) are not learned.
     learn_endpoints : bool
         Learn the DMP's start and goal too, not only its weights.
-    weighting : {"exp", "thesis"}
-        How rewards become PoWER weights (:func:`power_weights`).
-    eliteness : float
-        Sharpness of the ``"exp"`` weighting.
+    weighting : {"shift", "raw", "exp"}
+        How rewards become PoWER weights (:func:`callitools.rl.reward_weights`):
+        ``"raw"`` is Eq. 4.1 as printed (the correlations themselves, almost
+        equal for all rollouts), ``"shift"`` subtracts the worst rollout's.
     """
 
     n_rollouts: int = 10
@@ -103,8 +103,7 @@ class LearnParams:
     max_points: int = 160
     min_length: float = 1.0
     learn_endpoints: bool = True
-    weighting: str = "exp"
-    eliteness: float = 10.0
+    weighting: str = "shift"
 
 
 LEARN = LearnParams()
@@ -400,10 +399,10 @@ def _layer(stroke: Stroke, shape: tuple[int, int], brush: Brush) -> Layer | None
 def _evaluate(policy: StrokeDMP, theta: NDArray[np.float64], k: int, canvas: _Canvas,
               shape: tuple[int, int], brush: Brush) -> tuple[float, Layer | None]:
     if not np.all(np.isfinite(theta)):
-        return -np.inf, None
+        return -1.0, None  # the lowest correlation: never kept
     Y = policy.rollout(theta)
     if not np.all(np.isfinite(Y)):
-        return -np.inf, None
+        return -1.0, None
     layer = stroke_layer(Y[:, :2], Y[:, 2], shape, brush=brush, antialias=True)
     return canvas.score_with(k, layer), layer
 
@@ -411,7 +410,8 @@ def _evaluate(policy: StrokeDMP, theta: NDArray[np.float64], k: int, canvas: _Ca
 def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: str | Brush = "droplet",
               progress: Callable[[int, int, float], None] | None = None, strokes: list[Stroke] | None = None,
               method: str = "default", params: LearnParams = LEARN,
-              thickness: ThicknessParams = THICKNESS) -> Reproduction:
+              thickness: ThicknessParams = THICKNESS,
+              callback: Callable[[int, float, NDArray[np.uint8]], None] | None = None) -> Reproduction:
     """Extract, redraw and improve a character by reinforcement learning (chapters 4-5, Eq. 4.1).
 
     Parameters
@@ -431,6 +431,9 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
         Extraction method when ``strokes`` is not given.
     params : LearnParams
     thickness : ThicknessParams
+    callback : callable(iteration, reward, drawing), optional
+        Called before learning (iteration 0) and after every iteration with the
+        drawing (uint8 image): a notebook updates a live figure with it.
 
     Returns
     -------
@@ -476,6 +479,8 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     curve = [reward]
     snapshots = [to_image(canvas.full())]
     history: list[dict[str, Any]] = []
+    if callback is not None:
+        callback(0, reward, snapshots[0])
     t_total = 0.0
     for it in range(1, iterations + 1):
         t0 = time.perf_counter()
@@ -495,6 +500,8 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
         history.append({"iteration": it, "reward": reward, "seconds": dt, "accepted": accepted})
         if progress is not None:
             progress(it, iterations, reward)
+        if callback is not None:
+            callback(it, reward, snapshots[-1])
 
     final = [pol.stroke(th, s.components) if pol is not None else s
              for pol, th, s in zip(policies, thetas, measured)]
@@ -510,56 +517,35 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     )
 
 
-def power_weights(rewards: ArrayLike, *, weighting: str = "exp", eliteness: float = 10.0) -> NDArray[np.float64]:
-    """Weights of the rollouts in the PoWER update (Eq. 4.1), shape (M,); ``-inf`` rewards get 0.
-
-    ``"thesis"``: the rewards themselves (the correlation ``gamma_j`` of Eq. 4.1),
-    clipped at 0. Rollouts of a character differ by a few thousandths of
-    correlation, so these weights are almost equal and the update is close to
-    the plain mean of the exploration (little learning).
-    ``"exp"`` (default): ``exp(eliteness (r - max r) / (max r - min r))``, the
-    usual reward transformation of PoWER implementations (Kober & Peters; Stulp's
-    dmpbbo "costs to weights"): the best rollouts dominate.
-    """
-    r = np.asarray(rewards, dtype=float)
-    ok = np.isfinite(r)
-    w = np.zeros_like(r)
-    if not np.any(ok):
-        return w
-    if weighting == "thesis":
-        w[ok] = np.maximum(r[ok], 0.0)
-    elif weighting == "exp":
-        lo, hi = r[ok].min(), r[ok].max()
-        w[ok] = np.exp(eliteness * (r[ok] - hi) / (hi - lo)) if hi > lo else 1.0
-    else:
-        raise InputError(f"unknown weighting {weighting!r}: choose 'exp' or 'thesis'")
-    return w
-
-
 def _learn_stroke(pol: StrokeDMP, theta: NDArray[np.float64], k: int, canvas: _Canvas, reward: float,
                   shape: tuple[int, int], brush: Brush, params: LearnParams,
                   rng: np.random.Generator) -> tuple[NDArray[np.float64], float, Layer | None]:
-    """One PoWER update of stroke ``k`` (Eq. 4.1) around ``theta``.
+    """One PoWER iteration (Eqs. 2.16 / 4.1) on stroke ``k``'s parameters.
 
-    ``n_rollouts`` perturbed parameter vectors ``theta + eps_j`` (eps_j normal,
-    covariance ``pol.chol pol.chol^T``) are drawn over the other strokes and
-    scored; the update is ``theta + sum_j w_j eps_j / sum_j w_j``. Returns the
-    best of the old parameters, the rollouts and the update, with its reward and
-    layer (layer None when the old parameters stay best).
+    ``n_rollouts`` perturbed parameter vectors ``theta_j = theta + eps_j``
+    (``eps_j`` from the pixel-sized exploration covariance ``pol.chol pol.chol^T``)
+    are drawn over the other strokes and scored by the correlation of the whole
+    drawing; the PoWER update of :mod:`callitools.rl` (:func:`~callitools.rl.reward_weights`,
+    :func:`~callitools.rl.power_update`) moves the mean to
+    ``theta + sum_j w_j eps_j / sum_j w_j``, which is scored too. Returns the
+    best of the old parameters, the rollouts and the new mean, with its reward
+    and layer (layer None when the old parameters stay best).
     """
+    from .rl import power_update, reward_weights
+
     eps = pol.explore(rng, params.n_rollouts)
-    scored = [_evaluate(pol, theta + e, k, canvas, shape, brush) for e in eps]
+    samples = theta[None, :] + eps
+    scored = [_evaluate(pol, th, k, canvas, shape, brush) for th in samples]
     rewards = np.array([r for r, _ in scored])
-    w = power_weights(rewards, weighting=params.weighting, eliteness=params.eliteness)
+    w = reward_weights(rewards, params.weighting)
+    mean, _ = power_update(theta, samples, w, np.zeros((0, 0)), covariance="fixed")
+    r_mean, l_mean = _evaluate(pol, mean, k, canvas, shape, brush)
     best_theta, best_reward, best_layer = theta, reward, None
-    if w.sum() > 0:
-        mean = theta + (w @ eps) / w.sum()
-        r_mean, l_mean = _evaluate(pol, mean, k, canvas, shape, brush)
-        if r_mean > best_reward:
-            best_theta, best_reward, best_layer = mean, r_mean, l_mean
     j = int(np.argmax(rewards))
     if rewards[j] > best_reward:
-        best_theta, best_reward, best_layer = theta + eps[j], float(rewards[j]), scored[j][1]
+        best_theta, best_reward, best_layer = samples[j], float(rewards[j]), scored[j][1]
+    if r_mean > best_reward:
+        best_theta, best_reward, best_layer = mean, r_mean, l_mean
     return best_theta, best_reward, best_layer
 
 
@@ -763,3 +749,51 @@ def _robot_html(rep: Reproduction, path: Any, note: Callable[[str], None] | None
     except Exception as exc:  # the animation is a bonus: the drawing and metrics are written anyway
         say(f"robot animation skipped: {exc.__class__.__name__}: {exc}")
         return None
+
+
+class LiveLearning:
+    """A live view of the learning for notebooks: the drawing and the learning curve, updated in place.
+
+    Pass it as ``reproduce(..., callback=LiveLearning(iterations))``: one figure
+    is displayed once and redrawn after every iteration through an
+    ``IPython.display`` handle (no new figure per iteration).
+    """
+
+    def __init__(self, iterations: int, *, title: str = "learning by image reward (Eq. 4.1)") -> None:
+        import matplotlib.pyplot as plt
+
+        self.fig, (self.ax_img, self.ax_curve) = plt.subplots(1, 2, figsize=(9, 4))
+        plt.close(self.fig)  # shown through the display handle only
+        self.fig.suptitle(title)
+        self.image = None
+        (self.line,) = self.ax_curve.plot([], [], "o-")
+        self.ax_curve.set_xlim(-0.3, iterations + 0.3)
+        self.ax_curve.set_xlabel("iteration")
+        self.ax_curve.set_ylabel("correlation with the original")
+        self.ax_curve.grid(alpha=0.3)
+        self.ax_img.set_xticks([])
+        self.ax_img.set_yticks([])
+        self.xs: list[int] = []
+        self.ys: list[float] = []
+        self.handle: Any = None
+
+    def __call__(self, iteration: int, reward: float, drawing: NDArray[np.uint8]) -> None:
+        self.xs.append(iteration)
+        self.ys.append(reward)
+        if self.image is None:
+            self.image = self.ax_img.imshow(drawing, cmap="gray", vmin=0, vmax=255)
+        else:
+            self.image.set_data(drawing)
+        self.ax_img.set_title(f"{_label(iteration)}: correlation {reward:.4f}", fontsize=10)
+        self.line.set_data(self.xs, self.ys)
+        lo, hi = min(self.ys), max(self.ys)
+        pad = max(1e-3, 0.1 * (hi - lo))
+        self.ax_curve.set_ylim(lo - pad, hi + pad)
+        try:
+            from IPython.display import display
+        except ImportError:  # pragma: no cover - outside IPython nothing is shown
+            return
+        if self.handle is None:
+            self.handle = display(self.fig, display_id=True)
+        else:
+            self.handle.update(self.fig)

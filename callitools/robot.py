@@ -143,7 +143,8 @@ def kuka_lwr4_urdf(dh: DHParameters = KUKA_LWR4) -> str:
                     else f'<sphere radius="{size[0]:g}"/>')
             lines.append(f'    <visual><origin xyz="0 0 {zc:g}" rpy="0 0 0"/><geometry>{geom}</geometry>'
                          f'<material name="{names[rgba]}"/></visual>')
-            lines.append(f'    <collision><origin xyz="0 0 {zc:g}" rpy="0 0 0"/><geometry>{geom}</geometry></collision>')
+            lines.append(f'    <collision><origin xyz="0 0 {zc:g}" rpy="0 0 0"/><geometry>{geom}</geometry>'
+                         "</collision>")
         mass = 2.0 if 0 < k <= n else 4.0
         lines.append(f'    <inertial><mass value="{mass:g}"/><origin xyz="0 0 0"/>'
                      '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>')
@@ -199,11 +200,11 @@ ARMS: dict[str, ArmSpec] = {
     "kuka_lwr4": ArmSpec("urdf", "kuka_lwr4", "flange", 0.0, (),
                          (0.0, -1.0, 0.0, 1.4, 0.0, -0.75, 0.0)),
     "panda": ArmSpec("erd", "panda", "panda_hand_tcp", -0.03, ("panda_finger_joint1", "panda_finger_joint2"),
-                     (0.0, 0.3, 0.0, -2.2, 0.0, 2.5, 0.785)),
-    "ur3": ArmSpec("erd", "ur3", "tool0", 0.0, (), (0.0, -1.2, 1.6, -1.97, -1.57, 0.0)),
-    "ur5": ArmSpec("erd", "ur5", "tool0", 0.0, (), (0.0, -1.2, 1.6, -1.97, -1.57, 0.0)),
-    "ur10": ArmSpec("erd", "ur10", "tool0", 0.0, (), (0.0, -1.2, 1.6, -1.97, -1.57, 0.0)),
-    "xarm7": ArmSpec("erd", "xarm7", "link_eef", 0.0, (), (0.0, 0.3, 0.0, 0.9, 0.0, 0.6, 0.0)),
+                     (0.0, 0.45, 0.0, -2.03, 0.0, 2.48, 0.77)),
+    "ur3": ArmSpec("erd", "ur3", "tool0", 0.0, (), (-0.32, -1.66, 2.45, -2.37, -1.57, 0.0)),
+    "ur5": ArmSpec("erd", "ur5", "tool0", 0.0, (), (-0.18, -1.12, 1.78, -2.23, -1.57, 0.0)),
+    "ur10": ArmSpec("erd", "ur10", "tool0", 0.0, (), (-0.28, -1.33, 2.32, -2.56, -1.57, 0.0)),
+    "xarm7": ArmSpec("erd", "xarm7", "link_eef", 0.0, (), (0.0, 0.74, 0.0, 1.48, 0.0, 0.74, 0.0)),
     "iiwa14": ArmSpec("rtb", "lbr_iiwa_14_r820", "tool0", 0.0, (),
                       (0.0, 0.55, 0.0, -1.45, 0.0, 1.15, 0.0)),
 }
@@ -424,9 +425,9 @@ class Targets:
     """Brush-tip targets along the whole writing motion.
 
     ``position (n, 3)`` in the base frame (m), ``contact (n,)`` brush on paper,
-    ``stroke (n,)`` index of the stroke being written (or the stroke the
-    brush travels to; -1 before the first approach), ``point (n,)`` index of
-    the stroke point (-1 in the air), ``dt (n,)`` nominal time from the
+    ``stroke (n,)`` index of the stroke being written (or lifted from, or
+    travelled to), ``point (n,)`` index of the stroke point (-1 in the air;
+    the brush touches the paper while it presses in or lifts out), ``dt (n,)`` nominal time from the
     previous waypoint (s).
     """
 
@@ -495,7 +496,6 @@ def writing_targets(
             raise InputError(f"stroke {i} has non-finite points or negative widths: clean the stroke first")
     centre, extent = _pixel_frame(strokes, image_shape)
     mm_per_px = paper.size_mm / extent
-    up = np.array([0.0, 0.0, motion.lift_height])
 
     pos, contact, sid, pid, dts, pxs, wids = [], [], [], [], [], [], []
 
@@ -508,13 +508,19 @@ def writing_targets(
         pxs.append(px)
         wids.append(w)
 
-    def air(a, b, s):
-        path = np.array([a, b])
-        idx, dt = _resample(path, motion.travel_speed, motion.rate_hz)
-        pts = a + (b - a) * idx[:, None]
-        nan = np.full((len(idx), 2), np.nan)
-        add(pts[1:], np.zeros(len(idx) - 1, bool), np.full(len(idx) - 1, s), np.full(len(idx) - 1, -1),
-            dt[1:], nan[1:], np.zeros(len(idx) - 1))
+    z_surface = paper.center[2]
+
+    def air(a, b, s, k, px_k, w_k):
+        """Straight line a -> b (a excluded) at the travel speed; below the surface the brush still
+        touches the paper at stroke point k, its footprint shrinking as it rises (or growing as it lands)."""
+        idx, dt = _resample(np.array([a, b]), motion.travel_speed, motion.rate_hz)
+        pts = (a + (b - a) * idx[:, None])[1:]
+        m = len(pts)
+        bottom = min(a[2], b[2])
+        touch = pts[:, 2] <= z_surface + 1e-12
+        frac = np.clip((z_surface - pts[:, 2]) / (z_surface - bottom), 0, 1) if bottom < z_surface else touch * 1.0
+        add(pts, touch, np.full(m, s), np.where(touch, k, -1), dt[1:],
+            np.where(touch[:, None], px_k, np.nan), np.where(touch, w_k * frac, 0.0))
 
     last = None
     for i, s in enumerate(strokes):
@@ -530,33 +536,22 @@ def writing_targets(
         w_mm = np.interp(idx, ar, s.widths) * mm_per_px
         onpath[:, 2] -= press.depth(w_mm) / 1000.0
         above_start = onpath[0].copy()
-        above_start[2] = paper.center[2] + motion.lift_height
+        above_start[2] = z_surface + motion.lift_height
         if last is None:
             add(above_start[None], np.zeros(1, bool), np.full(1, i), np.full(1, -1), np.full(1, 0.0),
                 np.full((1, 2), np.nan), np.zeros(1))
         else:
-            lifted = last.copy()
-            lifted[2] = paper.center[2] + motion.lift_height
-            air(last, lifted, i)  # retreat
-            air(lifted, above_start, i)  # travel
-        air(above_start, onpath[0], i)  # approach: lands on the first point
-        # the landing waypoint is the first stroke point: mark it as in contact
-        pos[-1] = pos[-1].copy()
-        pos[-1][-1] = onpath[0]
-        contact[-1] = contact[-1].copy()
-        contact[-1][-1] = True
-        pid[-1] = pid[-1].copy()
-        pid[-1][-1] = 0
-        pxs[-1] = pxs[-1].copy()
-        pxs[-1][-1] = px[0]
-        wids[-1] = wids[-1].copy()
-        wids[-1][-1] = w_mm[0]
+            lifted = last[0].copy()
+            lifted[2] = z_surface + motion.lift_height
+            air(last[0], lifted, i - 1, *last[1:])  # retreat straight up
+            air(lifted, above_start, i, -1, np.full(2, np.nan), 0.0)  # travel in the air
+        air(above_start, onpath[0], i, 0, px[0], w_mm[0])  # approach: lands on the first point
         k = np.clip(np.round(idx[1:]).astype(int), 0, len(s) - 1)
         add(onpath[1:], np.ones(len(idx) - 1, bool), np.full(len(idx) - 1, i), k, dt[1:], px[1:], w_mm[1:])
-        last = onpath[-1]
-    lifted = last.copy()
-    lifted[2] = paper.center[2] + motion.lift_height
-    air(last, lifted, len(strokes) - 1)
+        last = (onpath[-1], len(s) - 1, px[-1], w_mm[-1])
+    lifted = last[0].copy()
+    lifted[2] = z_surface + motion.lift_height
+    air(last[0], lifted, len(strokes) - 1, *last[1:])
     return Targets(
         position=np.vstack(pos), contact=np.concatenate(contact), stroke=np.concatenate(sid).astype(np.int64),
         point=np.concatenate(pid).astype(np.int64), dt=np.concatenate(dts), px=np.vstack(pxs),
@@ -772,7 +767,7 @@ def _describe(targets: Targets, k: int) -> str:
     if targets.contact[k]:
         x, y = targets.px[k]
         return f"stroke {s}, point {int(targets.point[k])} (x={x:.1f} px, y={y:.1f} px)"
-    return f"the lift before or after stroke {s}"
+    return f"the point in the air before or after stroke {s}"
 
 
 def plan_writing(
@@ -881,16 +876,16 @@ def reachable(robot: Any, points: ArrayLike, *, q0: ArrayLike | None = None,
     q = home.copy()
     ok = np.zeros(len(pts), bool)
     for i, p in enumerate(pts):
-        q1, perr, aerr = solver.solve(p, q, params.max_iter_first // 3)
-        if not (perr < 1e-4 and aerr < 1e-3):
-            q1, perr, aerr = solver.solve(p, home.copy(), params.max_iter_first)
+        q1, perr, aerr = solver.solve(p, q, 40)
+        if not (perr < 1e-4 and aerr < 1e-3) and (i == 0 or ok[i - 1]):
+            q1, perr, aerr = solver.solve(p, home.copy(), 120)
         ok[i] = perr < 1e-4 and aerr < 1e-3
         if ok[i]:
             q = q1
     return ok
 
 
-def reachable_area(robot: Any, paper: Paper | None = None, *, extent_mm: float = 800.0, step_mm: float = 40.0,
+def reachable_area(robot: Any, paper: Paper | None = None, *, extent_mm: float = 1000.0, step_mm: float = 50.0,
                    height: float = 0.0) -> tuple[NDArray, NDArray, NDArray[np.bool_]]:
     """Reachability of a grid on the paper plane (brush pointing down, ``height`` m above the paper).
 

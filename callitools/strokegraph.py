@@ -93,6 +93,12 @@ class GraphParams:
     hook_factor : float
         A free arm that meets no other stroke and is shorter than this many ink
         widths is a hook (亅, 乚).
+    hook_ratio : float
+        A free arm shorter than this fraction of the other arm's segment is a
+        hook as well (乜: a long flick after a longer bottom).
+    hook_taper : float
+        A hook ends narrower than this fraction of the width of the arm it flicks
+        back from.
     hook_deg : float
         A corner whose arms are closer than this is an acute flick (亅).
     corner_diag : float
@@ -119,6 +125,8 @@ class GraphParams:
     corner_scale: float = 1.2
     hook_factor: float = 4.5
     hook_deg: float = 65.0
+    hook_ratio: float = 0.6
+    hook_taper: float = 0.8
     corner_diag: float = 0.35
     arm_factor: float = 2.5
     min_stroke_factor: float = 1.0
@@ -528,12 +536,19 @@ class Arm:
         The arm ends in a free stroke end (a skeleton end point).
     attached : bool
         The arm meets another stroke (a junction on it or at its end).
+    segment : float
+        Arc length to the next corner along the arm (or its end), px.
+    tip_width, body_width : float
+        Ink width near the arm's far end and the median along the arm (px).
     """
 
     direction: NDArray[np.float64]
     length: float
     free: bool
     attached: bool
+    segment: float = np.inf
+    tip_width: float = 0.0
+    body_width: float = np.inf
 
 
 def is_writable_turn(arm1: Arm, arm2: Arm, width: float, params: GraphParams) -> bool:
@@ -547,7 +562,10 @@ def is_writable_turn(arm1: Arm, arm2: Arm, width: float, params: GraphParams) ->
       box) is always two strokes;
     - a corner that opens to the upper left (``┘``, the bottom-right corner of a
       box) is two strokes unless it is a hook: an acute flick (the arms closer
-      than ``hook_deg``) or a short free arm (under ``hook_factor`` ink widths);
+      than ``hook_deg``) or a short free arm (under ``hook_factor`` ink widths,
+      or under ``hook_ratio`` times the segment it flicks back from: 乜, 乚)
+      that tapers to a tip (narrower than ``hook_taper`` x the other arm's
+      width; the blunt right side of 山 is not a hook);
     - a ``└`` whose two arms both meet other strokes is the bottom-left corner
       of a closed box (口, 日, 田: left side and bottom are separate strokes),
       while an open ``└`` (山, 匚, 己) is one stroke.
@@ -562,7 +580,9 @@ def is_writable_turn(arm1: Arm, arm2: Arm, width: float, params: GraphParams) ->
     if b[0] > diag and b[1] > diag:  # opens to the lower right: ┌
         return False
     if b[0] < -diag and b[1] < -diag:  # opens to the upper left: ┘
-        hook = any(a.free and not a.attached and a.length < params.hook_factor * width for a in (arm1, arm2))
+        hook = any(a.free and not a.attached and a.tip_width < params.hook_taper * o.body_width
+                   and (a.length < params.hook_factor * width or a.length < params.hook_ratio * o.segment)
+                   for a, o in ((arm1, arm2), (arm2, arm1)))
         return opening < params.hook_deg or hook
     if b[0] > diag and b[1] < -diag:  # opens to the upper right: └
         return not (arm1.attached and arm2.attached)
@@ -576,7 +596,8 @@ def _unit(v: NDArray[np.float64], fallback: NDArray[np.float64]) -> NDArray[np.f
 
 def split_corners(xy: NDArray[np.float64], width: float, params: GraphParams, *,
                   junctions: NDArray[np.float64] | None = None, free_start: bool = True,
-                  free_end: bool = True) -> tuple[list[NDArray[np.float64]], list[dict]]:
+                  free_end: bool = True, widths: NDArray[np.float64] | None = None
+                  ) -> tuple[list[NDArray[np.float64]], list[dict]]:
     """Cut a chain at corners that no single CJK stroke makes (see :func:`is_writable_turn`).
 
     Parameters
@@ -589,6 +610,8 @@ def split_corners(xy: NDArray[np.float64], width: float, params: GraphParams, *,
         Junction centres: an arm that passes near one meets another stroke.
     free_start, free_end : bool
         Whether the chain ends are free stroke ends.
+    widths : ndarray, shape (n,), optional
+        Ink width at each chain point (px); the typical ``width`` if not given.
 
     Returns
     -------
@@ -601,11 +624,12 @@ def split_corners(xy: NDArray[np.float64], width: float, params: GraphParams, *,
         return [xy], []
     ang, vin, vout = _turns(xy, scale)
     s = _arclength(xy)
+    wid = np.full(len(xy), width) if widths is None else np.asarray(widths, float)
     jn = np.zeros((0, 2)) if junctions is None else np.asarray(junctions, float).reshape(-1, 2)
     near_j = (np.linalg.norm(xy[:, None, :] - jn[None, :, :], axis=2).min(axis=1) < width
               if len(jn) else np.zeros(len(xy), bool))
-    cut_idx = [0]
-    corners = []
+    # the corners: local maxima of runs of sharp turns
+    ks = []
     i = 0
     while i < len(xy):
         if ang[i] < params.corner_deg:
@@ -614,17 +638,27 @@ def split_corners(xy: NDArray[np.float64], width: float, params: GraphParams, *,
         j = i
         while j + 1 < len(xy) and ang[j + 1] >= params.corner_deg:
             j += 1
-        k = i + int(np.argmax(ang[i:j + 1]))
+        ks.append(i + int(np.argmax(ang[i:j + 1])))
         i = j + 1
+    cut_idx = [0]
+    corners = []
+    reach = params.arm_factor * width
+    for n_k, k in enumerate(ks):
         away = np.abs(s - s[k]) > 1.5 * width
         start_free = free_start and cut_idx[-1] == 0
-        reach = params.arm_factor * width
         ib = max(cut_idx[-1], int(np.searchsorted(s, s[k] - reach)))
         ia = min(len(xy) - 1, int(np.searchsorted(s, s[k] + reach)))
-        back = Arm(_unit(xy[ib] - xy[k], -vin[k]), s[k] - s[cut_idx[-1]], start_free,
-                   bool((near_j & away)[cut_idx[-1]:k].any()) or not start_free)
+        prev_k = max(cut_idx[-1], ks[n_k - 1] if n_k else 0)
+        next_k = ks[n_k + 1] if n_k + 1 < len(ks) else len(xy) - 1
+        c0 = cut_idx[-1]
+        tip = max(1, int(np.searchsorted(s, s[c0] + width)) - c0)  # the last ink width of each arm
+        back = Arm(_unit(xy[ib] - xy[k], -vin[k]), s[k] - s[c0], start_free,
+                   bool((near_j & away)[c0:k].any()) or not start_free, s[k] - s[prev_k],
+                   float(np.mean(wid[c0:c0 + tip])), float(np.median(wid[prev_k:k + 1])))
+        tip = max(1, len(xy) - int(np.searchsorted(s, s[-1] - width)))
         fwd = Arm(_unit(xy[ia] - xy[k], vout[k]), s[-1] - s[k], free_end,
-                  bool((near_j & away)[k:].any()) or not free_end)
+                  bool((near_j & away)[k:].any()) or not free_end, s[next_k] - s[k],
+                  float(np.mean(wid[len(xy) - tip:])), float(np.median(wid[k:next_k + 1])))
         cut = not is_writable_turn(back, fwd, width, params)
         corners.append({"xy": xy[k].copy(), "turn_deg": float(ang[k]), "cut": cut})
         if cut:
@@ -757,7 +791,7 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
     pieces, corners = [], []
     for xy in chains:
         p, c = split_corners(xy, width, gp, junctions=jxy, free_start=_is_free_end(xy[0], deg),
-                             free_end=_is_free_end(xy[-1], deg))
+                             free_end=_is_free_end(xy[-1], deg), widths=character.width_at(xy))
         pieces.extend(p)
         corners.extend(c)
     strokes = []
@@ -781,3 +815,57 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
     details = {"graph": g, "raw_graph": raw, "junctions": records, "chains": chains, "corners": corners, "width": width,
                "n_spurs": n_spurs, "n_merged": n_merged, "params": gp, "order_params": op}
     return strokes, details
+
+
+# --------------------------------------------------------------------------
+# plots (matplotlib imported lazily)
+# --------------------------------------------------------------------------
+
+def plot_graph(details: dict[str, Any], character: CharacterImage | None = None, *, ax: Any = None,
+               directions: bool = True, corners: bool = True) -> Any:
+    """Draw the cleaned skeleton graph of :func:`extract_default`; returns the axes.
+
+    Edges are thin coloured chains, junctions red discs (with the branch
+    directions fitted a stroke width away, paired branches in the same colour),
+    free ends blue dots and corners where a chain was cut black crosses.
+
+    Parameters
+    ----------
+    details : dict
+        The ``details`` returned by :func:`extract_default` (or
+        ``extract(..., method="default").details``).
+    character : CharacterImage, optional
+        Drawn faintly underneath.
+    """
+    import matplotlib
+
+    from ._plot import get_ax, image_axes
+
+    ax = get_ax(ax)
+    g: Graph = details["graph"]
+    if character is not None:
+        ax.imshow(character.ink, cmap="Greys", alpha=0.25, vmin=0, vmax=1)
+        image_axes(ax, character.shape)
+    cmap = matplotlib.colormaps["tab20"]
+    for k, (_, _, xy) in enumerate(g.edges.values()):
+        ax.plot(xy[:, 0], xy[:, 1], "-", color=cmap(k % 20), lw=1.5)
+    ends = np.array([g.nodes[n] for n in g.nodes if g.kind[n] == "end"]).reshape(-1, 2)
+    ax.plot(ends[:, 0], ends[:, 1], "o", color="tab:blue", ms=4, label="free end")
+    w = details["width"]
+    for rec in details["junctions"]:
+        c = rec["xy"]
+        ax.plot(*c, "o", color="crimson", ms=7, label="junction" if rec is details["junctions"][0] else None)
+        if directions:
+            paired = {}
+            for p, (i, j, _) in enumerate(rec["pairs"]):
+                paired[i] = paired[j] = p
+            for b, d in enumerate(rec["dirs"]):
+                color = f"C{paired[b] + 2}" if b in paired else "0.3"
+                ax.annotate("", xy=c + 1.6 * w * d, xytext=c,
+                            arrowprops={"arrowstyle": "-|>", "color": color, "lw": 1.5})
+    if corners:
+        cut = np.array([c["xy"] for c in details.get("corners", []) if c["cut"]]).reshape(-1, 2)
+        ax.plot(cut[:, 0], cut[:, 1], "x", color="black", ms=8, mew=2, label="cut corner")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    return ax

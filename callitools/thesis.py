@@ -27,6 +27,8 @@ Choices the thesis leaves open
   density, which distorts the BIC comparison (an L shape then prefers one
   long diagonal component over the corner).  Treating each point as spread
   uniformly over its pixel adds a variance of 1/12 px^2 per coordinate.
+* ``gaussian_min_std=None`` (the agent's "end point in the Gaussian" test):
+  the median ink radius / 2, see :func:`ink_min_std`.
 * ``k_max=None``: "some fixed high number": ``clip(n_points // 15, 4, 40)``,
   which starts above the BIC minimum of the bundled Hangul samples.
 """
@@ -56,6 +58,18 @@ PARAMS = ("k_max", "max_points", "reg_covar", "n_sigma", "strategy", "agent", "r
 def default_k_max(n_points: int) -> int:
     """The starting number of components when none is given: ``clip(n_points // 15, 4, 40)``."""
     return int(np.clip(n_points // 15, 4, 40))
+
+
+def ink_min_std(character: CharacterImage, n_sigma: float = 2.0) -> float:
+    """The spread floor of the agent's Gaussian test from the ink: median ink radius on the skeleton / ``n_sigma``.
+
+    With it, an end point within about one ink radius of a component's axis
+    counts as "in the Gaussian" (see :class:`callitools.agent.AgentParams`).
+    At least 1 px.
+    """
+    radius = character.thickness[character.skeleton]
+    r = float(np.median(radius)) if radius.size else 1.0
+    return max(1.0, r / max(n_sigma, 1e-9))
 
 
 def _split_overrides(overrides: dict[str, Any], agent: AgentParams | None, retrieval: RetrievalParams | None
@@ -144,6 +158,8 @@ def extract_thesis(character: CharacterImage, *, random_state: Any = 0, k_max: i
     times["gmm_bic"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
+    if agent_p.gaussian_min_std is None:
+        agent_p = replace(agent_p, gaussian_min_std=ink_min_std(character, agent_p.gaussian_mahalanobis))
     axes = major_axes(gmm.means_, gmm.covariances_, n_sigma=n_sigma)
     result = run_agent(axes, agent_p)
     times["axes_agent"] = time.perf_counter() - t0

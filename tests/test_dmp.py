@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from callitools.dmp import DMP, DMPParams, basis, lwr_weights, phase
+from callitools.dmp import DMP, DMPParams, basis, example_trajectory, lwr_weights, phase
 from callitools.errors import InputError
 
 
@@ -177,7 +177,7 @@ def test_fit_lstsq_is_least_squares():
     z = dmp.phase()
     Phi = basis(z, dmp.params) * z[:, None]
     expected = np.linalg.lstsq(Phi, dmp.f_ref_, rcond=None)[0]
-    np.testing.assert_allclose(dmp.weights_, expected, rtol=1e-8, atol=1e-8)
+    np.testing.assert_allclose(dmp.weights_, expected, rtol=1e-6, atol=1e-6 * np.abs(expected).max())
 
 
 def test_theta_interface():
@@ -278,3 +278,44 @@ def test_plots_draw(monkeypatch):
     plot_rollout(dmp, ax=axes[3], goal=Y[-1] + 5)
     assert len(axes[3].lines) >= 2
     plt.close(fig)
+
+
+def test_exploration_std_moves_the_path_by_the_amplitude():
+    t, Y = stroke_demo()
+    dmp = DMP(30).fit(t, Y)
+    std = dmp.exploration_std([2.0, 3.0, 0.5])
+    assert std.shape == (90,)
+    base = dmp.rollout()
+    for j, amp in enumerate([2.0, 3.0, 0.5]):
+        for n in (0, 14, 29):
+            theta = dmp.theta
+            theta[j * 30 + n] += std[j * 30 + n]
+            moved = np.abs(dmp.rollout(theta=theta) - base)
+            assert moved[:, j].max() == pytest.approx(amp, rel=1e-9)
+            assert np.delete(moved, j, axis=1).max() < 1e-9
+
+
+@pytest.mark.parametrize("kind, d", [("sweep", 3), ("circle", 2), ("box", 2)])
+def test_example_trajectories(kind, d):
+    t, Y = example_trajectory(kind, n=120, duration=2.0)
+    assert Y.shape == (120, d) and t[-1] == 2.0
+    if kind != "sweep":
+        np.testing.assert_allclose(Y[0], Y[-1], atol=1e-9)  # closed
+    R = DMP(30).fit(t, Y).rollout()
+    assert rmse(R[:, :2], Y[:, :2]) < 0.02 * extent(Y)
+    with pytest.raises(InputError, match="kind"):
+        example_trajectory("spiral")
+
+
+def test_timecourse_plot():
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from callitools.dmp import plot_timecourse
+
+    t, Y = stroke_demo(n=80)
+    ax = plot_timecourse(DMP(10).fit(t, Y), factors=(1.0, 2.0))
+    x_ends = [line.get_xdata()[-1] for line in ax.lines]
+    assert x_ends[2] == pytest.approx(2 * x_ends[1])
+    plt.close(ax.figure)

@@ -103,6 +103,16 @@ def test_files_in_common_formats(tmp_path, page, reference, fmt, mode):
         assert iou(char.ink, reference.ink) > 0.95
 
 
+def test_exif_orientation_of_photos_is_applied(tmp_path, page, reference):
+    path = tmp_path / "photo.jpg"
+    exif = Image.Exif()
+    exif[0x0112] = 6  # "rotate 90 degrees clockwise to display"
+    Image.fromarray(np.rot90(page)).save(path, exif=exif, quality=95)
+    char = load_character(path)
+    assert char.shape == page.shape
+    assert iou(char.ink, reference.ink) > 0.9
+
+
 def test_lazily_opened_pil_image(tmp_path, page, reference):
     path = tmp_path / "c.png"
     Image.fromarray(page).save(path)
@@ -117,6 +127,8 @@ def test_ink_polarity_can_be_chosen(page):
     assert not load_character(page, ink="dark").inverted
     with pytest.raises(ImageError, match="all ink.*ink='light'"):
         load_character(inverted, ink="dark")  # the black page would be the ink
+    with pytest.raises(ImageError, match="all ink.*ink='dark'"):
+        load_character(page, ink="light")  # the white paper would be the ink
     with pytest.raises(ImageError, match="ink must be"):
         load_character(page, ink="black")
 
@@ -345,6 +357,25 @@ def test_small_blob_specks_removed(page, reference):
     assert n_components(char.ink) == n_components(reference.ink)
 
 
+def test_small_character_on_a_big_page_keeps_its_small_parts(page, reference):
+    big = np.full((2000, 2000), 255, np.uint8)
+    big[900:1156, 1200:1456] = page
+    char = load_character(big)
+    np.testing.assert_array_equal(char.ink[900:1156, 1200:1456], reference.ink)
+    np.testing.assert_array_equal(char.skeleton[900:1156, 1200:1456], reference.skeleton)
+    counters = load_character(np.asarray(Image.open(sample_path("영"))))
+    big[900:1156, 1200:1456] = np.asarray(Image.open(sample_path("영")))
+    assert n_loops(load_character(big).ink) == n_loops(counters.ink) >= 2, "the counters of the two ㅇ stay open"
+
+
+def test_a_few_dirt_specks_are_not_a_character():
+    page = np.full((256, 256), 255, np.uint8)
+    page[50:53, 50:53] = 0
+    page[200:202, 100:104] = 0
+    with pytest.raises(ImageError, match="empty|too small to be a stroke"):
+        load_character(page)
+
+
 def test_pinholes_do_not_make_skeleton_loops(page, reference):
     holed = page.copy()
     ys, xs = np.nonzero(reference.thickness >= 3)
@@ -527,3 +558,59 @@ def test_plot_helpers_return_what_they_drew(reference):
     sc = image.plot_points(reference.points[:10])  # a new figure when ax is None
     assert len(sc.get_offsets()) == 10
     plt.close("all")
+
+
+# ---------------------------------------------------------------- figures of sections 3.1-3.2
+def test_why_thin_parallel_components_only_without_thinning():
+    from callitools.figures import ch3_image
+
+    res = ch3_image.why_thin()
+    assert len(res["ink"]["parallel"]) > 0, "Fig. 3.1: parallel components on the unthinned ink"
+    assert len(res["skeleton"]["parallel"]) == 0, "Fig. 3.2: none on the skeleton"
+    assert np.median(ch3_image.component_widths(res["skeleton"]["gmm"])) < 1.0
+    assert np.median(ch3_image.component_widths(res["ink"]["gmm"])) > 3.0
+    assert len(res["ink"]["points"]) > 10 * len(res["skeleton"]["points"])
+
+
+def test_parallel_pairs_on_constructed_components():
+    from callitools.figures.ch3_image import parallel_pairs
+
+    long_x = np.diag([100.0, 4.0])  # sd 10 along x, 2 across
+    side_by_side = parallel_pairs([[0, 0], [0, 5]], [long_x, long_x])
+    end_to_end = parallel_pairs([[0, 0], [25, 0]], [long_x, long_x])
+    crossing = parallel_pairs([[0, 0], [0, 5]], [long_x, np.diag([4.0, 100.0])])
+    assert side_by_side == [(0, 1)] and end_to_end == [] and crossing == []
+
+
+def test_figures_registered_and_drawn():
+    from matplotlib.figure import Figure
+
+    from callitools.figures import ch3_image
+
+    assert set(ch3_image.FIGURES) == {"fig3_0_image_pipeline", "fig3_1_unthinned_gmm", "fig3_2_thinned_gmm",
+                                      "fig3_3_data_points"}
+    for fn in ch3_image.FIGURES.values():
+        fig = fn()
+        assert isinstance(fig, Figure) and fig.axes
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(fmt=st.sampled_from(["png", "jpeg", "bmp", "gif", "tiff"]), seed=st.integers(0, 2**31),
+       n_flips=st.integers(1, 12), cut=st.floats(0.05, 1.0))
+def test_damaged_files_load_or_raise_image_error(tmp_path, page, fmt, seed, n_flips, cut):
+    import io
+
+    buf = io.BytesIO()
+    Image.fromarray(page).save(buf, format=fmt)
+    data = bytearray(buf.getvalue())
+    rng = np.random.default_rng(seed)
+    for pos in rng.integers(0, len(data), n_flips):
+        data[pos] = int(rng.integers(0, 256))
+    path = tmp_path / f"damaged_{seed}.{fmt}"
+    path.write_bytes(bytes(data[: max(1, int(len(data) * cut))]))
+    try:
+        char = load_character(path)
+    except ImageError as exc:
+        assert str(exc)
+        return
+    assert char.ink.any() and char.shape[0] >= 16

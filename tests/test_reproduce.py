@@ -10,7 +10,6 @@ from callitools.reproduce import (
     Reproduction,
     StrokeDMP,
     _resample,
-    power_weights,
     reproduce,
     snapshot_iterations,
 )
@@ -106,14 +105,10 @@ def test_exploration_is_sized_in_pixels():
     assert 1.5 < rms_xy < 2.5
 
 
-def test_power_weights():
-    r = np.array([0.9, 0.95, -np.inf, 0.92])
-    w = power_weights(r)
-    assert w[2] == 0 and w.argmax() == 1 and w[1] == pytest.approx(1.0)
-    np.testing.assert_allclose(power_weights(r, weighting="thesis"), [0.9, 0.95, 0.0, 0.92])
-    assert power_weights([-np.inf, -np.inf]).sum() == 0
-    with pytest.raises(InputError):
-        power_weights(r, weighting="softmax")
+def test_raw_weighting_is_eq_4_1_as_printed(character):
+    """weighting="raw" (correlations as weights) runs too, and still never gets worse."""
+    rep = reproduce(character, strokes=_strokes(), iterations=2, seed=1, params=LearnParams(weighting="raw"))
+    assert np.all(np.diff(rep.curve) >= 0)
 
 
 # ---------------------------------------------------------------- learning (Eq. 4.1)

@@ -123,7 +123,7 @@ def fig3_11_agent_cases() -> Any:
 
 def fig3_12_retrieval() -> Any:
     """Fig. 3.12: (a) a stroke's samples with t in [0, 1]; (b) the GMR trajectory."""
-    from ..strokes import plot_retrieval, plot_strokes
+    from ..strokes import plot_retrieval
 
     res = _run(RETRIEVAL_SAMPLE)
     infos = res.details["retrieval"]
@@ -132,7 +132,6 @@ def fig3_12_retrieval() -> Any:
     plot_retrieval(infos[i], None, ax=a1)
     a1.set_title("Fig. 3.12 (a): samples along the axes, colour = t", fontsize=9)
     plot_retrieval(infos[i], res.strokes[i], ax=a2)
-    plot_strokes([res.strokes[i]], None, ax=a2, numbers=False)
     a2.set_title("(b) trajectory by GMR", fontsize=9)
     return fig
 

@@ -118,7 +118,8 @@ def _figure(ncols: int = 1, size: float = 3.6) -> tuple[Any, list[Any]]:
     return fig, [fig.add_subplot(1, ncols, i + 1) for i in range(ncols)]
 
 
-def _mixture_panel(ax: Any, part: dict, shape: tuple[int, int], title: str) -> None:
+def mixture_panel(ax: Any, part: dict, shape: tuple[int, int], title: str) -> None:
+    """One panel of Figs. 3.1/3.2: the points, the 2-sigma ellipses, parallel pairs in red."""
     from .._plot import image_axes
     from ..image import plot_points
 
@@ -137,7 +138,7 @@ def fig3_1_unthinned_gmm() -> Any:
     """Fig. 3.1: a mixture on the unthinned ink: parallel overlapping components (red)."""
     res = why_thin()
     fig, (ax,) = _figure(1, 4.2)
-    _mixture_panel(ax, res["ink"], res["character"].shape, "GMM on every ink pixel")
+    mixture_panel(ax, res["ink"], res["character"].shape, "GMM on every ink pixel")
     return fig
 
 
@@ -145,7 +146,7 @@ def fig3_2_thinned_gmm() -> Any:
     """Fig. 3.2: the same mixture on the thinned character: no parallel components."""
     res = why_thin()
     fig, (ax,) = _figure(1, 4.2)
-    _mixture_panel(ax, res["skeleton"], res["character"].shape, "GMM on the skeleton")
+    mixture_panel(ax, res["skeleton"], res["character"].shape, "GMM on the skeleton")
     return fig
 
 

@@ -1,0 +1,154 @@
+"""Benchmark of the reproduction (chapters 4-5): drawing quality before/after learning, speed, renderer.
+
+Usage::
+
+    python benchmarks/bench_reproduce.py [--dev N] [--iterations 7] [--brush droplet]
+
+* On every bundled Korean sample and on the first N strokebench dev characters
+  (256 px; skipped when /work/shared/strokebench is absent): correlation and ink
+  IoU of the drawing before and after learning, seconds per learning iteration
+  (10 rollouts x all strokes).
+* Rendering a character (ms): ``callitools.brush.render`` against a plain peer in
+  the same run: the droplet polygon of every stamp filled with PIL ``ImageDraw``
+  and with ``skimage.draw.polygon`` (what one would write without the
+  vectorized renderer), and their agreement (IoU of the ink).
+
+Ends with one JSON line.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from callitools.brush import get_brush, render, stamps
+from callitools.extract import extract
+from callitools.reproduce import reproduce
+from callitools.reward import iou
+from callitools.samples import SAMPLES, load_sample, sample_path
+from callitools.thickness import with_thickness
+
+STROKEBENCH = Path("/work/shared/strokebench")
+
+
+def best_of(fn, *args, repeat: int = 7, **kwargs) -> float:
+    """Smallest wall time of ``repeat`` calls of ``fn(*args, **kwargs)``, seconds."""
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn(*args, **kwargs)
+        best = min(best, time.perf_counter() - t0)
+    return float(best)
+
+
+def peer_pil(strokes, shape, brush):
+    """Peer: each stamp's footprint polygon filled with PIL ImageDraw (no anti-aliasing)."""
+    from PIL import Image, ImageDraw
+
+    im = Image.new("L", (shape[1], shape[0]), 255)
+    draw = ImageDraw.Draw(im)
+    for s in strokes:
+        st = stamps(s.points, s.widths, brush)
+        for c, r, h in zip(st.centers, st.r, st.heading):
+            if r > 0:
+                draw.polygon([tuple(p) for p in brush.outline(c, r, h, n=48)], fill=0)
+    return np.asarray(im)
+
+
+def peer_skimage(strokes, shape, brush):
+    """Peer: each stamp's footprint polygon filled with skimage.draw.polygon."""
+    from skimage.draw import polygon
+
+    img = np.full(shape, 255, np.uint8)
+    for s in strokes:
+        st = stamps(s.points, s.widths, brush)
+        for c, r, h in zip(st.centers, st.r, st.heading):
+            if r > 0:
+                out = brush.outline(c, r, h, n=48)
+                rr, cc = polygon(out[:, 1], out[:, 0], shape)
+                img[rr, cc] = 0
+    return img
+
+
+def characters(n_dev: int):
+    for name in SAMPLES:
+        yield f"sample {sample_path(name).stem}", "sample", load_sample(name)
+    if n_dev <= 0:
+        return
+    if not (STROKEBENCH / "strokebench.py").is_file():
+        print(f"strokebench not found at {STROKEBENCH}: skipping the dev characters")
+        return
+    sys.path.insert(0, str(STROKEBENCH))
+    import strokebench as sb
+
+    for i, ch in enumerate(sb.load_set("dev")[:n_dev]):
+        yield f"dev {i:3d} ({len(ch['strokes'])} strokes)", "dev", sb.render(ch, size=256)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dev", type=int, default=20, help="strokebench dev characters (default 20; 0 = none)")
+    ap.add_argument("--iterations", type=int, default=7)
+    ap.add_argument("--brush", default="droplet")
+    ap.add_argument("--seed", type=int, default=0)
+    a = ap.parse_args(argv)
+    brush = get_brush(a.brush)
+
+    rows = []
+    print(f"{'character':28s} {'S':>3s} {'corr before':>11s} {'corr after':>10s} {'IoU before':>10s} "
+          f"{'IoU after':>9s} {'s/iter':>7s} {'render ms':>9s} {'PIL ms':>7s} {'skimage ms':>10s} {'IoU vs PIL':>10s}")
+    for label, group, img in characters(a.dev):
+        ex = extract(img, random_state=a.seed)
+        strokes = with_thickness(ex.strokes, ex.character.thickness)
+        shape = ex.character.shape
+        t_ours = best_of(render, strokes, shape, brush=brush)
+        t_pil = best_of(peer_pil, strokes, shape, brush, repeat=3)
+        t_ski = best_of(peer_skimage, strokes, shape, brush, repeat=3)
+        agree = iou(render(strokes, shape, brush=brush, antialias=False), peer_pil(strokes, shape, brush))
+        rep = reproduce(img, iterations=a.iterations, seed=a.seed, brush=brush)
+        row = {"character": label, "group": group, "strokes": len(rep.strokes),
+               "before": rep.before, "after": rep.after, "s_per_iteration": rep.seconds_per_iteration,
+               "render_ms": 1000 * t_ours, "pil_ms": 1000 * t_pil, "skimage_ms": 1000 * t_ski, "iou_vs_pil": agree}
+        rows.append(row)
+        print(f"{label:28s} {row['strokes']:3d} {rep.before['correlation']:11.4f} {rep.after['correlation']:10.4f} "
+              f"{rep.before['iou']:10.4f} {rep.after['iou']:9.4f} {rep.seconds_per_iteration:7.3f} "
+              f"{row['render_ms']:9.2f} {row['pil_ms']:7.2f} {row['skimage_ms']:10.2f} {agree:10.4f}")
+
+    summary = {}
+    for group in ("sample", "dev"):
+        g = [r for r in rows if r["group"] == group]
+        if not g:
+            continue
+        summary[group] = {
+            "n": len(g),
+            "corr_before": float(np.mean([r["before"]["correlation"] for r in g])),
+            "corr_after": float(np.mean([r["after"]["correlation"] for r in g])),
+            "iou_before": float(np.mean([r["before"]["iou"] for r in g])),
+            "iou_after": float(np.mean([r["after"]["iou"] for r in g])),
+            "s_per_iteration_mean": float(np.mean([r["s_per_iteration"] for r in g])),
+            "s_per_iteration_max": float(np.max([r["s_per_iteration"] for r in g])),
+            "render_ms_mean": float(np.mean([r["render_ms"] for r in g])),
+            "render_ms_max": float(np.max([r["render_ms"] for r in g])),
+            "pil_ms_mean": float(np.mean([r["pil_ms"] for r in g])),
+            "skimage_ms_mean": float(np.mean([r["skimage_ms"] for r in g])),
+            "iou_vs_pil_mean": float(np.mean([r["iou_vs_pil"] for r in g])),
+        }
+    print()
+    for group, s in summary.items():
+        print(f"{group:6s} n={s['n']:3d}  correlation {s['corr_before']:.4f} -> {s['corr_after']:.4f}   "
+              f"IoU {s['iou_before']:.4f} -> {s['iou_after']:.4f}   {s['s_per_iteration_mean']:.3f} s/iteration "
+              f"(max {s['s_per_iteration_max']:.3f})")
+        print(f"       render {s['render_ms_mean']:.1f} ms (max {s['render_ms_max']:.1f}); PIL polygons "
+              f"{s['pil_ms_mean']:.1f} ms ({s['pil_ms_mean'] / s['render_ms_mean']:.1f}x), skimage polygons "
+              f"{s['skimage_ms_mean']:.1f} ms ({s['skimage_ms_mean'] / s['render_ms_mean']:.1f}x); "
+              f"ink IoU ours vs PIL {s['iou_vs_pil_mean']:.3f}")
+    print(json.dumps({"benchmark": "reproduce", "iterations": a.iterations, "brush": brush.name, "summary": summary}))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,246 @@
+"""callitools.robot: the KUKA LWR model, the writing targets, IK and the writing plan."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from callitools.errors import InputError, UnreachableError
+from callitools.strokes import Stroke
+
+pin = pytest.importorskip("pinocchio")
+robot_mod = pytest.importorskip("callitools.robot")
+
+
+def synthetic_strokes():
+    """Three strokes on a 256-px page: a bar, a stem, a loop; widths vary along them."""
+    t = np.linspace(0, 1, 60)
+    bar = Stroke.from_points(np.column_stack([40 + 170 * t, 60 + 10 * t]), 8 + 10 * np.sin(np.pi * t))
+    stem = Stroke.from_points(np.column_stack([128 + 5 * t, 70 + 150 * t]), 14 - 8 * t)
+    a = np.linspace(0, 2 * np.pi, 80)
+    loop = Stroke.from_points(np.column_stack([128 + 50 * np.cos(a), 170 + 40 * np.sin(a)]), 10.0)
+    return [bar, stem, loop]
+
+
+@pytest.fixture(scope="module")
+def lwr():
+    return robot_mod.load_robot("kuka_lwr4")
+
+
+@pytest.fixture(scope="module")
+def plan(lwr):
+    return robot_mod.plan_writing(synthetic_strokes(), lwr, image_shape=(256, 256))
+
+
+def test_import_does_not_load_pinocchio_or_meshcat():
+    code = ("import sys, callitools.robot, callitools.viewer;"
+            "print(','.join(m for m in ('pinocchio', 'meshcat') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
+    assert out == ""
+
+
+def test_flange_fk_equals_dh_product(lwr):
+    model, data = lwr.model, lwr.model.createData()
+    fid = model.getFrameId("flange")
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        q = rng.uniform(model.lowerPositionLimit, model.upperPositionLimit)
+        pin.framesForwardKinematics(model, data, q)
+        np.testing.assert_allclose(data.oMf[fid].homogeneous, robot_mod.dh_forward(q), atol=1e-9, rtol=0)
+
+
+def test_lwr_model_matches_the_dh_table(lwr):
+    m = lwr.model
+    dh = robot_mod.KUKA_LWR4
+    assert m.nq == 7
+    np.testing.assert_allclose(m.lowerPositionLimit, dh.lower)
+    np.testing.assert_allclose(m.upperPositionLimit, dh.upper)
+    np.testing.assert_allclose(np.degrees(m.upperPositionLimit), [170, 120, 170, 120, 170, 120, 170])
+    # at q = 0 the arm stands straight up: flange at the sum of the d's
+    np.testing.assert_allclose(robot_mod.dh_forward(np.zeros(7))[:3, 3], [0, 0, sum(dh.d)], atol=1e-12)
+
+
+def test_shipped_urdf_is_the_generated_one():
+    from importlib.resources import files
+
+    shipped = files("callitools").joinpath("data", "robots", "kuka_lwr4.urdf").read_text(encoding="utf-8")
+    assert shipped == robot_mod.kuka_lwr4_urdf()
+    assert "kuka_orange" in shipped
+
+
+def test_brush_tip_on_flange_z_at_brush_length():
+    brush = robot_mod.BrushSpec(length=0.2)
+    r = robot_mod.load_robot("kuka_lwr4", brush=brush)
+    q = np.random.default_rng(1).uniform(-1, 1, 7)
+    d = r.model.createData()
+    pin.framesForwardKinematics(r.model, d, q)
+    F, T = d.oMf[r.model.getFrameId("flange")], d.oMf[r.model.getFrameId("brush_tip")]
+    np.testing.assert_allclose(T.translation, F.translation + 0.2 * F.rotation[:, 2], atol=1e-12)
+    np.testing.assert_allclose(T.rotation, F.rotation, atol=1e-12)
+    assert any(g.name == "brush_hair" for g in r.visual_model.geometryObjects)
+
+
+def test_unknown_robot_lists_the_names():
+    with pytest.raises(InputError) as err:
+        robot_mod.load_robot("r2d2")
+    assert isinstance(err.value, ValueError)
+    for name in ("kuka_lwr4", "panda", "ur5"):
+        assert name in str(err.value)
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5"])
+def test_example_robot_data_arms_load_and_write(name):
+    pytest.importorskip("example_robot_data")
+    r = robot_mod.load_robot(name)
+    assert r.model.existFrame("brush_tip")
+    assert r.model.nq == r.model.nv and r.model.nq in (6, 7)  # the panda's fingers are locked
+    stroke = Stroke.from_points(np.column_stack([np.linspace(0, 100, 30), np.full(30, 50.0)]), 6.0)
+    p = robot_mod.plan_writing([stroke], r)
+    assert p.tip_error[p.contact].max() < 1e-4
+    assert p.q.shape == (len(p.t), r.model.nq)
+
+
+def test_iiwa14_needs_rtb_data():
+    try:
+        import rtbdata  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="rtb-data"):
+            robot_mod.load_robot("iiwa14")
+    else:  # pragma: no cover - only with the optional extra
+        r = robot_mod.load_robot("iiwa14")
+        assert r.model.existFrame("brush_tip") and r.model.nq == 7
+
+
+def test_plan_shapes_and_time(plan):
+    n = len(plan)
+    assert plan.t.shape == (n,) and plan.q.shape == (n, 7)
+    assert plan.tip.shape == plan.target.shape == (n, 3) and plan.contact.shape == (n,)
+    assert plan.t[0] == 0 and np.all(np.diff(plan.t) > 0)
+    assert plan.contact.dtype == bool and 0 < plan.contact.sum() < n
+    # the nominal writing speed holds on the paper where no joint is the limit
+    on = plan.contact[1:] & plan.contact[:-1] & (plan.stroke[1:] == plan.stroke[:-1])
+    speed = np.linalg.norm(np.diff(plan.target, axis=0), axis=1)[on] / np.diff(plan.t)[on]
+    assert np.median(speed) == pytest.approx(robot_mod.MotionParams().writing_speed, rel=0.05)
+
+
+def test_plan_accuracy_and_limits(lwr, plan):
+    assert plan.tip_error[plan.contact].max() < 1e-4  # 0.1 mm on the paper
+    assert plan.tip_error.max() < 1e-4
+    lo, hi = lwr.model.lowerPositionLimit, lwr.model.upperPositionLimit
+    assert np.all(plan.q >= lo) and np.all(plan.q <= hi)
+    assert np.all(np.abs(plan.joint_velocity) <= plan.velocity_limit * (1 + 1e-9))
+    # the brush points down everywhere
+    d = lwr.model.createData()
+    fid = lwr.model.getFrameId("brush_tip")
+    for q in plan.q[:: max(len(plan) // 50, 1)]:
+        pin.framesForwardKinematics(lwr.model, d, q)
+        assert d.oMf[fid].rotation[2, 2] < -np.cos(1e-3)
+
+
+def test_velocity_limits_stretch_time(lwr):
+    slow = robot_mod.MotionParams(writing_speed=2.0, travel_speed=2.0)  # far too fast for the joints
+    p = robot_mod.plan_writing(synthetic_strokes()[:1], lwr, image_shape=(256, 256), motion=slow)
+    v = np.abs(p.joint_velocity) / p.velocity_limit
+    assert v.max() <= 1 + 1e-9 and v.max() > 0.8  # the limit is what sets the pace
+
+
+def test_lifts_between_strokes(plan):
+    z_paper = plan.paper.center[2]
+    lift = robot_mod.MotionParams().lift_height
+    air = ~plan.contact
+    assert np.all(plan.target[air, 2] > z_paper - 1e-12)
+    assert np.all(plan.target[plan.contact, 2] <= z_paper + 1e-12)
+    # between two strokes the brush goes up to the lift height
+    for s in (1, 2):
+        between = air & (plan.stroke == s)
+        assert plan.target[between, 2].max() == pytest.approx(z_paper + lift)
+    # each stroke is one contact run
+    runs = np.flatnonzero(np.diff(plan.contact.astype(int)) == 1)
+    assert len(runs) == 3 and not plan.contact[0]  # the brush starts in the air above stroke 0
+
+
+def test_wider_is_deeper(plan):
+    # along the strokes (the brush moves sideways; not while it presses in or lifts out)
+    moving = np.r_[False, np.linalg.norm(np.diff(plan.target[:, :2], axis=0), axis=1) > 1e-9]
+    on = plan.contact & moving
+    depth = plan.paper.center[2] - plan.target[on, 2]
+    width = plan.width_mm[on]
+    order = np.argsort(width)
+    assert np.all(np.diff(depth[order]) >= -1e-12)
+    assert depth.max() > depth.min()
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(0, 30), min_size=2, max_size=20))
+def test_press_calibration_is_monotone(widths):
+    cal = robot_mod.PressCalibration()
+    w = np.sort(np.asarray(widths))
+    d = cal.depth(w)
+    assert np.all(np.diff(d) >= 0) and np.all(d >= 0)
+
+
+def test_press_calibration_rejects_non_monotone():
+    with pytest.raises(InputError):
+        robot_mod.PressCalibration(width_mm=(0, 1, 2), depth_mm=(0, 2, 1))
+
+
+def test_paper_maps_image_axes():
+    p = robot_mod.Paper(center=(0.6, 0.1, 0.0))
+    right, down = p.to_world([[10, 0], [0, 10]]) - np.array(p.center)
+    np.testing.assert_allclose(right, [0, -0.01, 0], atol=1e-15)  # image x -> -y of the base
+    np.testing.assert_allclose(down, [-0.01, 0, 0], atol=1e-15)  # image y (down) -> towards the robot
+
+
+def test_unreachable_names_stroke_and_suggests_paper(lwr):
+    far = robot_mod.Paper(center=(1.3, 0.0, 0.0))
+    with pytest.raises(UnreachableError) as err:
+        robot_mod.plan_writing(synthetic_strokes(), lwr, far, image_shape=(256, 256))
+    msg = str(err.value)
+    assert "stroke 0" in msg and "Paper(center=" in msg
+    assert isinstance(err.value, ValueError)
+    x = float(msg.split("Paper(center=(")[1].split(",")[0])
+    p = robot_mod.plan_writing(synthetic_strokes(), lwr, far.moved(x), image_shape=(256, 256))
+    assert p.tip_error.max() < 1e-4
+
+
+def test_bad_strokes_are_input_errors(lwr):
+    with pytest.raises(InputError, match="no strokes"):
+        robot_mod.plan_writing([], lwr)
+    bad = Stroke.from_points([[0, 0], [np.nan, 1]], 1.0)
+    with pytest.raises(InputError, match="stroke 0"):
+        robot_mod.plan_writing([bad], lwr)
+
+
+def test_single_point_stroke_is_a_dab(lwr):
+    p = robot_mod.plan_writing([Stroke.from_points([[10.0, 10.0]], 5.0)], lwr, image_shape=(256, 256))
+    xy = p.target[p.contact, :2]
+    assert p.contact.sum() >= 1 and np.ptp(xy, axis=0).max() < 1e-12 and p.tip_error.max() < 1e-4
+    depth_mm = (p.paper.center[2] - p.target[:, 2].min()) * 1000
+    width_mm = 5.0 * p.paper.size_mm / 256
+    assert depth_mm == pytest.approx(robot_mod.PressCalibration().depth(width_mm))
+
+
+def test_save_csv_and_json(plan, tmp_path):
+    csv = plan.save(tmp_path / "plan.csv")
+    table = np.loadtxt(csv, delimiter=",", skiprows=1)
+    header = csv.read_text().splitlines()[0].split(",")
+    assert header[0] == "t" and header[1:8] == list(plan.joint_names)
+    np.testing.assert_allclose(table[:, 0], plan.t, atol=1e-6)
+    np.testing.assert_allclose(table[:, 1:8], plan.q, atol=1e-8)
+    js = json.loads(plan.save(tmp_path / "plan.json").read_text())
+    assert js["robot"] == "kuka_lwr4" and len(js["t"]) == len(plan)
+    np.testing.assert_allclose(np.array(js["q"]), plan.q, atol=1e-8)
+    with pytest.raises(InputError, match="exists"):
+        plan.save(tmp_path / "plan.csv")
+    with pytest.raises(InputError, match=".csv or .json"):
+        plan.save(tmp_path / "plan.txt")
+
+
+def test_reachable_area_contains_the_default_paper(lwr):
+    xs, ys, ok = robot_mod.reachable_area(lwr, step_mm=100)
+    i = np.argmin(np.abs(xs - 0.6))
+    j = np.argmin(np.abs(ys))
+    assert ok[j, i] and not ok.all()
