@@ -11,7 +11,9 @@ Usage::
 * Rendering a character (ms): ``callitools.brush.render`` against a plain peer in
   the same run: the droplet polygon of every stamp filled with PIL ``ImageDraw``
   and with ``skimage.draw.polygon`` (what one would write without the
-  vectorized renderer), and their agreement (IoU of the ink).
+  vectorized renderer), and the agreement of our binary rendering with the
+  skimage one (ink IoU; PIL also fills the polygons' boundary pixels, so its
+  ink is about a pixel wider).
 
 Ends with one JSON line.
 """
@@ -100,7 +102,8 @@ def main(argv=None) -> int:
 
     rows = []
     print(f"{'character':28s} {'S':>3s} {'corr before':>11s} {'corr after':>10s} {'IoU before':>10s} "
-          f"{'IoU after':>9s} {'s/iter':>7s} {'render ms':>9s} {'PIL ms':>7s} {'skimage ms':>10s} {'IoU vs PIL':>10s}")
+          f"{'IoU after':>9s} {'s/iter':>7s} {'render ms':>9s} {'PIL ms':>7s} {'skimage ms':>10s} "
+          f"{'IoU vs skimage':>14s}")
     for label, group, img in characters(a.dev):
         ex = extract(img, random_state=a.seed)
         strokes = with_thickness(ex.strokes, ex.character.thickness)
@@ -108,15 +111,15 @@ def main(argv=None) -> int:
         t_ours = best_of(render, strokes, shape, brush=brush)
         t_pil = best_of(peer_pil, strokes, shape, brush, repeat=3)
         t_ski = best_of(peer_skimage, strokes, shape, brush, repeat=3)
-        agree = iou(render(strokes, shape, brush=brush, antialias=False), peer_pil(strokes, shape, brush))
+        agree = iou(render(strokes, shape, brush=brush, antialias=False), peer_skimage(strokes, shape, brush))
         rep = reproduce(img, iterations=a.iterations, seed=a.seed, brush=brush)
         row = {"character": label, "group": group, "strokes": len(rep.strokes),
                "before": rep.before, "after": rep.after, "s_per_iteration": rep.seconds_per_iteration,
-               "render_ms": 1000 * t_ours, "pil_ms": 1000 * t_pil, "skimage_ms": 1000 * t_ski, "iou_vs_pil": agree}
+               "render_ms": 1000 * t_ours, "pil_ms": 1000 * t_pil, "skimage_ms": 1000 * t_ski, "iou_vs_skimage": agree}
         rows.append(row)
         print(f"{label:28s} {row['strokes']:3d} {rep.before['correlation']:11.4f} {rep.after['correlation']:10.4f} "
               f"{rep.before['iou']:10.4f} {rep.after['iou']:9.4f} {rep.seconds_per_iteration:7.3f} "
-              f"{row['render_ms']:9.2f} {row['pil_ms']:7.2f} {row['skimage_ms']:10.2f} {agree:10.4f}")
+              f"{row['render_ms']:9.2f} {row['pil_ms']:7.2f} {row['skimage_ms']:10.2f} {agree:14.4f}")
 
     summary = {}
     for group in ("sample", "dev"):
@@ -135,7 +138,7 @@ def main(argv=None) -> int:
             "render_ms_max": float(np.max([r["render_ms"] for r in g])),
             "pil_ms_mean": float(np.mean([r["pil_ms"] for r in g])),
             "skimage_ms_mean": float(np.mean([r["skimage_ms"] for r in g])),
-            "iou_vs_pil_mean": float(np.mean([r["iou_vs_pil"] for r in g])),
+            "iou_vs_skimage_mean": float(np.mean([r["iou_vs_skimage"] for r in g])),
         }
     print()
     for group, s in summary.items():
@@ -145,7 +148,7 @@ def main(argv=None) -> int:
         print(f"       render {s['render_ms_mean']:.1f} ms (max {s['render_ms_max']:.1f}); PIL polygons "
               f"{s['pil_ms_mean']:.1f} ms ({s['pil_ms_mean'] / s['render_ms_mean']:.1f}x), skimage polygons "
               f"{s['skimage_ms_mean']:.1f} ms ({s['skimage_ms_mean'] / s['render_ms_mean']:.1f}x); "
-              f"ink IoU ours vs PIL {s['iou_vs_pil_mean']:.3f}")
+              f"ink IoU ours (binary) vs skimage {s['iou_vs_skimage_mean']:.3f}")
     print(json.dumps({"benchmark": "reproduce", "iterations": a.iterations, "brush": brush.name, "summary": summary}))
     return 0
 

@@ -135,7 +135,23 @@ def _cmd_learn(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------- animate (robot, chapter 5)
 def _cmd_animate(args: argparse.Namespace) -> int:
-    raise NotImplementedError("animate")
+    from ._io import check_new_file
+    from .errors import InputError
+    from .extract import extract
+    from .robot import robot_names
+    from .viewer import animate_strokes_html
+
+    out = check_new_file(args.html, force=args.force)
+    if out.suffix.lower() not in (".html", ".htm"):
+        raise InputError(f"{out}: give a file name ending in .html")
+    if args.robot not in robot_names():
+        raise InputError(f"unknown robot {args.robot!r}: choose one of {', '.join(robot_names())}")
+    _progress(f"extracting the strokes of {args.image}")
+    ex = extract(args.image, random_state=args.seed)
+    _progress(f"planning {len(ex.strokes)} strokes for {args.robot} and writing the animation")
+    path = animate_strokes_html(ex.strokes, ex.character.shape, out, robot=args.robot, force=True)
+    print(f"wrote {path} (open it in a web browser)")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -25,7 +25,9 @@ Design choices (documented, not in the thesis)
 - *Keep the best*: PoWER's mean may be worse than the drawing it started from
   (few rollouts, a noisy reward), so the drawing keeps the best parameters found
   (the updated mean, the best rollout, or the old ones). The learning curve is
-  therefore non-decreasing and ``after`` is never worse than ``before``.
+  therefore non-decreasing. A change is also refused if it would bring the ink
+  IoU below its value before learning, so ``after`` is never worse than
+  ``before`` in either measure.
 - *Fast rewards*: only the stroke being learned is re-rendered, into its own
   window over a cached rendering of the others, and the correlation is updated
   from window sums (:class:`_Canvas`).
@@ -478,6 +480,7 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     reward = canvas.score_with(0, canvas.layers[0])
     curve = [reward]
     snapshots = [to_image(canvas.full())]
+    iou_floor = iou(snapshots[0], target_img)
     history: list[dict[str, Any]] = []
     if callback is not None:
         callback(0, reward, snapshots[0])
@@ -489,8 +492,8 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
             if pol is None:
                 continue
             new_theta, new_reward, new_layer = _learn_stroke(pol, thetas[k], k, canvas, reward, shape, b, params, rng)
-            if new_reward > reward:  # keep the best parameters found
-                thetas[k], reward = new_theta, new_reward
+            if new_reward > reward and _iou_with(canvas, k, new_layer, target_img) >= iou_floor:
+                thetas[k], reward = new_theta, new_reward  # keep the best parameters found
                 canvas.set(k, new_layer)
                 accepted += 1
         dt = time.perf_counter() - t0
@@ -515,6 +518,16 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
         brush=b.name, seconds_per_iteration=t_total / iterations if iterations else 0.0,
         history=history, extraction=extraction,
     )
+
+
+def _iou_with(canvas: _Canvas, k: int, layer: Layer | None, target_img: NDArray[np.uint8]) -> float:
+    """Ink IoU of the whole drawing with stroke ``k`` replaced by ``layer``."""
+    old = canvas.layers[k]
+    canvas.layers[k] = layer
+    try:
+        return iou(to_image(canvas.full()), target_img)
+    finally:
+        canvas.layers[k] = old
 
 
 def _learn_stroke(pol: StrokeDMP, theta: NDArray[np.float64], k: int, canvas: _Canvas, reward: float,

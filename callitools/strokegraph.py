@@ -433,10 +433,64 @@ def pair_branches(dirs: list[NDArray[np.float64]], max_bend_deg: float) -> list[
 # 5. chains of edges -> strokes
 # --------------------------------------------------------------------------
 
+def ring_pairs(g: Graph, width: float, params: GraphParams) -> dict[int, tuple[tuple[int, int], tuple[int, int]]]:
+    """Smooth rings (ㅇ) that other strokes touch: the pairing that keeps each ring whole.
+
+    A ring is a self-loop edge, or two edges between the same two junctions,
+    whose closed chain has no corner (no turn sharper than ``corner_deg``).  A
+    bar of ㅕ touching ㅇ must not continue into the ring's arc, so at those
+    junctions the ring's own two branch ends are paired, whatever the other
+    branches do.  A box (口) has corners and is not a ring.
+
+    Returns
+    -------
+    dict
+        Junction -> the two ``(edge, end)`` branch ends to pair there.
+    """
+    out: dict[int, tuple[tuple[int, int], tuple[int, int]]] = {}
+    between: dict[tuple[int, int], list[int]] = {}
+    for e, (a, b, _) in g.edges.items():
+        if g.kind[a] == "junction" and g.kind[b] == "junction":
+            between.setdefault((min(a, b), max(a, b)), []).append(e)
+    for (a, b), es in sorted(between.items()):
+        if a == b:
+            cands = [(e,) for e in es]
+        elif len(es) == 2:
+            cands = [tuple(es)]
+        else:
+            continue
+        for cyc in cands:
+            if len(cyc) == 1:
+                xy = g.edges[cyc[0]][2]
+                ends = ((cyc[0], 0), (cyc[0], 1))
+            else:
+                e1, e2 = cyc
+                p1 = g.edges[e1][2] if g.edges[e1][0] == a else g.edges[e1][2][::-1]  # a -> b
+                p2 = g.edges[e2][2] if g.edges[e2][0] == b else g.edges[e2][2][::-1]  # b -> a
+                xy = np.vstack([p1, p2[1:]])
+                ends = None
+            if _length(xy) < 4 * width:
+                continue
+            closed = np.vstack([xy, xy[1:], xy[1:]])
+            ang, _, _ = _turns(closed, params.corner_scale * width)
+            if ang[len(xy):2 * len(xy)].max() >= params.corner_deg:
+                continue
+            if ends is not None:
+                out[a] = ends
+            else:
+                e1, e2 = cyc
+                end_at = {n: [(e, 0 if g.edges[e][0] == n else 1) for e in (e1, e2)] for n in (a, b)}
+                if a not in out and b not in out:
+                    out[a] = tuple(end_at[a])  # type: ignore[assignment]
+                    out[b] = tuple(end_at[b])  # type: ignore[assignment]
+    return out
+
+
 def chain_strokes(g: Graph, width: float, params: GraphParams) -> tuple[list[NDArray[np.float64]], list[dict]]:
     """Follow pairings through junctions; return pixel chains and the junction records."""
     partner: dict[tuple[int, int], tuple[int, int]] = {}
     records = []
+    forced = ring_pairs(g, width, params)
     for n in g.nodes:
         inc = g.incident(n)
         if g.kind[n] != "junction" or len(inc) < 2:
@@ -445,7 +499,11 @@ def chain_strokes(g: Graph, width: float, params: GraphParams) -> tuple[list[NDA
         for e, k in inc:
             xy = g.edges[e][2]
             dirs.append(branch_direction(xy if k == 0 else xy[::-1], g.nodes[n], width, params))
-        pairs = pair_branches(dirs, params.max_bend_deg)
+        if n in forced:
+            i, j = inc.index(forced[n][0]), inc.index(forced[n][1])
+            pairs = [(min(i, j), max(i, j), 0.0)]
+        else:
+            pairs = pair_branches(dirs, params.max_bend_deg)
         for i, j, _ in pairs:
             partner[inc[i]] = inc[j]
             partner[inc[j]] = inc[i]
