@@ -2,8 +2,9 @@
 
 Same demonstration (2-D, 500 steps, 1 s), 30 basis functions per dimension.
 Times are the median of repeated fresh fit + rollout runs; the RMSE is in % of
-the demonstration's extent.  A second demo, a closed circle (start == goal),
-shows the case where scaling the forcing term by ``g - y0`` breaks.  Also the
+the demonstration's extent.  Demos: a stroke sampled at nearly constant speed
+(it starts and ends moving), a rest-to-rest movement, and a closed circle (start == goal),
+the case where scaling the forcing term by ``g - y0`` breaks.  Also the
 rollout time that PoWER sees (3-D, 30 basis functions, 200 samples, grid cached).
 
 Run (the peers live only in the benchmark venv)::
@@ -29,6 +30,13 @@ def stroke_demo(n=N_STEPS):
     x = 40 + 120 * t + 15 * np.sin(2 * np.pi * t)
     y = 60 + 35 * np.sin(np.pi * t) ** 2 + 20 * t
     return t, np.column_stack([x, y])
+
+
+def rest_demo(n=N_STEPS):
+    """Rest to rest (minimum-jerk timing): the case every DMP library is built for."""
+    t = np.linspace(0.0, 1.0, n)
+    mj = 10 * t**3 - 15 * t**4 + 6 * t**5
+    return t, np.column_stack([40 + 120 * mj, 60 + 40 * np.sin(np.pi * mj) ** 2])
 
 
 def circle_demo(n=N_STEPS):
@@ -87,7 +95,7 @@ def available(module):
 def main():
     results = {"n_steps": N_STEPS, "n_basis": N_BASIS, "repeats": REPEATS}
     have_mp, have_pd = available("movement_primitives.dmp"), available("pydmps")
-    for name, demo in (("stroke", stroke_demo), ("circle", circle_demo)):
+    for name, demo in (("stroke", stroke_demo), ("rest", rest_demo), ("circle", circle_demo)):
         t, Y = demo()
         row = {}
         for label, fn in (("callitools_lwr", lambda t=t, Y=Y: run_callitools(t, Y, "lwr")),

@@ -54,11 +54,19 @@ Integration
 -----------
 The transformation system is linear with a known input, so it is integrated
 *exactly* for an input that is piecewise linear on a fine grid (first-order
-hold, at least ``min_steps`` steps; the exact discrete-time transition matrix
-comes from one matrix exponential).  The response to each basis function is a
-recursive linear filter (``scipy.signal.lfilter``), so a rollout is one matrix
-product ``R @ (A theta)`` plus closed-form terms for the start, the goal and the
-initial velocity; ``R`` is cached per time grid.  There is no drift at the goal.
+hold, at least ``min_steps`` steps; the discrete-time transition matrix of the
+critically damped spring is in closed form).  The response to each basis
+function is a recursive linear filter (``scipy.signal.lfilter``), so a rollout
+is one matrix product ``R @ (A theta)`` plus closed-form terms for the start,
+the goal and the initial velocity; ``R`` is cached per time grid.  The result
+matches an adaptive ODE solver to 1e-5 of the extent (tested); there is no
+integration drift, and after ``T`` the spring settles exactly at the goal.
+
+The rollout starts at ``y0`` with the demonstration's initial velocity (in
+phase units, so a slower execution starts slower; multiplied by ``A``): a
+stroke sampled at constant speed does not start from rest.  Derivatives of the
+demonstration for ``f_ref`` are second-order finite differences (``np.gradient``),
+so time stamps need not be uniform.
 
 Interface for reinforcement learning (PoWER, ``callitools.rl``)
 ---------------------------------------------------------------

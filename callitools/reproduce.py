@@ -67,8 +67,11 @@ class LearnParams:
     n_rollouts : int
         Perturbed rollouts per stroke and iteration (``M`` of Eq. 2.16).
     exploration_px : float
-        Standard deviation of the displacement of the trajectory (x and y) that
-        one weight's exploration causes, pixels.
+        Root-mean-square displacement of the trajectory (x and y) by one
+        rollout's exploration, pixels. A quarter pixel: the extracted strokes are
+        already close, and the anti-aliased drawing rewards sub-pixel moves
+        (larger values learned less in a sweep over samples and dev characters:
+        mean IoU gain 0.027 at 0.25 px, 0.015 at 1 px, 0.008 at 2 px).
     exploration_width_px : float
         The same for the width dimension, pixels.
     exploration_smoothness : float
@@ -90,12 +93,14 @@ class LearnParams:
     weighting : {"shift", "raw", "exp"}
         How rewards become PoWER weights (:func:`callitools.rl.reward_weights`):
         ``"raw"`` is Eq. 4.1 as printed (the correlations themselves, almost
-        equal for all rollouts), ``"shift"`` subtracts the worst rollout's.
+        equal for all rollouts), ``"shift"`` subtracts the worst rollout's,
+        ``"exp"`` (default) exponentiates the normalized rewards (PI^BB), so the
+        best rollouts dominate the update.
     """
 
     n_rollouts: int = 10
-    exploration_px: float = 1.0
-    exploration_width_px: float = 0.6
+    exploration_px: float = 0.25
+    exploration_width_px: float = 0.15
     exploration_smoothness: float = 3.0
     basis_spacing: float = 5.0
     min_basis: int = 10
@@ -105,7 +110,7 @@ class LearnParams:
     max_points: int = 160
     min_length: float = 1.0
     learn_endpoints: bool = True
-    weighting: str = "shift"
+    weighting: str = "exp"
 
 
 LEARN = LearnParams()
@@ -786,6 +791,7 @@ class LiveLearning:
         self.ax_curve.grid(alpha=0.3)
         self.ax_img.set_xticks([])
         self.ax_img.set_yticks([])
+        self.fig.subplots_adjust(wspace=0.4)
         self.xs: list[int] = []
         self.ys: list[float] = []
         self.handle: Any = None

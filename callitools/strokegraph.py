@@ -28,14 +28,19 @@ agent by an explicit graph of the skeleton:
    junction, on the part of the branch between ``dir_near`` and ``dir_far``
    ink widths, because the skeleton is distorted inside the junction
    (:func:`pair_branches`).
+   A smooth ring (ㅇ) that other strokes touch keeps its own two branches
+   paired (:func:`ring_pairs`), so a bar of ㅕ does not run on into the ring.
 5. **Chains -> strokes.**  Edges linked by pairings form strokes; closed loops
-   are opened at their sharpest bend (:func:`chain_strokes`).
+   are opened at their sharpest top-left (``┌``) corner, a ring at its top
+   (:func:`chain_strokes`, :func:`open_loop`).
 6. **Corners.**  A CJK stroke may turn (a horizontal that folds down, a
    vertical that folds right, hooks), but a corner that opens to the lower
-   right (the top-left corner of a box) or to the upper left (the bottom right
-   corner) is never drawn in one movement; chains are cut there
-   (:func:`split_corners`).  This follows from the stroke grammar (writing goes
-   left to right and top to bottom), not from any single character.
+   right (the top-left corner of a box) is never drawn in one movement, one
+   that opens to the upper left (the bottom-right corner) only as a hook, and
+   a ``└`` whose arms both meet other strokes is the corner of a closed box;
+   chains are cut there (:func:`split_corners`, :func:`is_writable_turn`).
+   This follows from the stroke grammar (writing goes left to right and top
+   to bottom), not from any single character.
 7. **Smoothing and widths.**  The pixel chains are resampled, smoothed with a
    moving average and extended at free ends by the ink radius (the skeleton
    stops a radius short of the stroke tip).  Widths come from the thickness map
@@ -44,6 +49,18 @@ agent by an explicit graph of the skeleton:
    at a fraction of the cost.
 8. **Direction and order** of the strokes by the rules of
    :mod:`callitools.order` (the thesis gives none).
+
+Why beyond the thesis: the thesis's agent sees only major axes, so it cannot
+tell a crossing from a touch, gives no writing order or direction, and its GMM
+makes the result depend on a seed.  The skeleton graph sees the branching of
+the ink directly, every threshold is relative to the ink width (so one set of
+parameters works from 128 to 512 px), and it runs in tens of milliseconds.
+On strokebench dev at 256 px (150 CJK characters, medians of Make Me a Hanzi)
+it scores F1 0.96, exact stroke count 0.73, direction 0.99 and order tau 0.86,
+against 0.85 / 0.33 / 0.93 / 0.48 for a plain skeleton-merge baseline (see
+``benchmarks/bench_strokes.py``).  Known limits: two strokes that meet end to
+start in a straight line (了: 横撇 then 亅) become one; small boxes (口 at a
+tenth of the character) may keep their bottom-left corner joined.
 
 Everything is deterministic; ``random_state`` is accepted for the common
 interface and not used.
@@ -75,6 +92,10 @@ class GraphParams:
     spur_factor : float
         A free branch shorter than this x the ink width at its junction is a
         thinning artefact and is pruned.
+    shoulder_factor : float
+        A free stub shorter than this x the ink width that runs on past a fold
+        is the fold's shoulder and is pruned (:func:`prune_shoulders`; 0 turns
+        this off).
     merge_factor : float
         Junctions joined by an edge shorter than this x the ink width are one
         junction (a crossing thins into two nearby three-way junctions).
@@ -117,6 +138,7 @@ class GraphParams:
     """
 
     spur_factor: float = 1.6
+    shoulder_factor: float = 2.5
     merge_factor: float = 1.0
     dir_near: float = 0.6
     dir_far: float = 2.0
@@ -363,6 +385,52 @@ def merge_junctions(g: Graph, width: float, params: GraphParams) -> int:
             g.edges[f] = (a if fa == b else fa, a if fb == b else fb, fxy)
         del g.nodes[b], g.kind[b]
         merged += 1
+
+
+def prune_shoulders(g: Graph, width: float, params: GraphParams) -> int:
+    """Remove the "shoulder" stub of a fold; return how many were removed.
+
+    Where a Kai-style stroke folds (the top-right corner of 口, the hook of
+    宀), the ink bulges past the corner and thinning leaves a stub that runs
+    straight on from the incoming branch, too long to count as a spur.  At a
+    three-way junction a free branch shorter than ``shoulder_factor`` ink widths
+    is such a stub if it continues one branch (bend below ``max_bend_deg``)
+    while that branch and the third one form a turn a single stroke can make
+    (:func:`is_writable_turn`).  Removing it lets the fold be one stroke.
+    """
+    removed = 0
+    for n in list(g.nodes):
+        if n not in g.nodes or g.kind[n] != "junction":
+            continue
+        inc = g.incident(n)
+        if len(inc) != 3 or len({e for e, _ in inc}) != 3:
+            continue
+        c = g.nodes[n]
+        info = []
+        for e, k in inc:
+            a, b, xy = g.edges[e]
+            xy = xy if k == 0 else xy[::-1]
+            other = b if k == 0 else a
+            info.append((e, branch_direction(xy, c, width, params), _length(xy), g.kind[other] == "end"))
+        for i in range(3):
+            e_s, d_s, len_s, free_s = info[i]
+            if not free_s or len_s >= params.shoulder_factor * width:
+                continue
+            j, k = [m for m in range(3) if m != i]
+            for main, third in ((j, k), (k, j)):
+                bend = np.degrees(np.arccos(np.clip(-d_s @ info[main][1], -1, 1)))
+                turn = np.degrees(np.arccos(np.clip(-info[main][1] @ info[third][1], -1, 1)))
+                if bend > params.max_bend_deg or turn <= params.max_bend_deg:
+                    continue
+                arms = [Arm(info[m][1], info[m][2], info[m][3], not info[m][3], info[m][2]) for m in (main, third)]
+                if is_writable_turn(arms[0], arms[1], width, params):
+                    _remove_edge(g, e_s)
+                    removed += 1
+                    break
+            if e_s not in g.edges:
+                break
+    _dissolve_degree2(g)
+    return removed
 
 
 # --------------------------------------------------------------------------
@@ -840,6 +908,7 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
     n_spurs = prune_spurs(g, width, gp)
     n_merged = merge_junctions(g, width, gp)
     n_spurs += prune_spurs(g, width, gp)
+    n_shoulders = prune_shoulders(g, width, gp) if gp.shoulder_factor > 0 else 0
     chains, records = chain_strokes(g, width, gp)
 
     from scipy.ndimage import label
@@ -871,7 +940,7 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
     order = order_strokes(strokes, op)
     strokes = [strokes[i] for i in order]
     details = {"graph": g, "raw_graph": raw, "junctions": records, "chains": chains, "corners": corners, "width": width,
-               "n_spurs": n_spurs, "n_merged": n_merged, "params": gp, "order_params": op}
+               "n_spurs": n_spurs, "n_merged": n_merged, "n_shoulders": n_shoulders, "params": gp, "order_params": op}
     return strokes, details
 
 

@@ -40,7 +40,7 @@ PAPER_COLOR = 0xFAFAF5
 INK_COLOR = 0x111111
 INK_LIFT = 0.0004  # m above the paper surface, against z-fighting
 INK_CHUNK = 8  # waypoints per ink piece that appears at once
-CAMERA_OFFSET = (-0.25, -0.75, 0.75)  # m from the look-at point (behind the arm, to its right, above)
+CAMERA_OFFSET = (-0.55, -0.35, 1.0)  # m from the look-at point: behind the arm, to its right, above
 
 
 # ---------------------------------------------------------------- a private, loopback-only server

@@ -1,5 +1,4 @@
 """Tests of the entry point callitools.extract and the `callitools extract` command."""
-import importlib.util  # noqa: E402  TEMP until callitools.gmr exists
 import json
 
 import numpy as np
@@ -10,8 +9,6 @@ from callitools.cli import main
 from callitools.errors import InputError
 from callitools.extract import Extraction, extract, extract_strokes
 from callitools.strokes import Stroke
-
-pytestmark = pytest.mark.skipif(importlib.util.find_spec("callitools.gmr") is None, reason="no callitools.gmr yet")
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,8 @@
 """PoWER (thesis Eqs. 2.16, 2.17, 4.1) and the PI^BB alternative."""
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from callitools.errors import InputError
 from callitools.rl import pibb, power, power_update, reward_weights
@@ -117,6 +119,19 @@ def test_reward_weights():
         reward_weights([-0.1, 0.5], "raw")
     with pytest.raises(InputError, match="weighting"):
         reward_weights([0.1], "softmax")
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    r=st.lists(st.integers(-100, 100).map(lambda k: k / 100), min_size=1, max_size=12),  # correlations
+    a=st.floats(0.1, 10), b=st.floats(-5, 5), method=st.sampled_from(["shift", "exp"]),
+)
+def test_weights_are_a_distribution_and_affine_invariant(r, a, b, method):
+    w = reward_weights(r, method)
+    assert np.all(w >= 0) and np.isclose(w.sum(), 1.0)
+    np.testing.assert_allclose(reward_weights(a * np.array(r) + b, method), w, atol=1e-9)
+    if np.ptp(r) > 0:
+        assert w[int(np.argmax(r))] == w.max()
 
 
 def test_power_update_is_eqs_2_16_and_2_17():

@@ -184,3 +184,29 @@ def test_default_beats_the_skeleton_merge_baseline_on_a_dev_subset():
 
     for key, baseline in SKELETON_MERGE.items():
         assert mean(key) > baseline, (key, mean(key), baseline)
+
+
+def test_a_ring_touched_by_bars_stays_one_stroke():
+    # ㅇ with two bars touching its right side (as in 여): 3 strokes, the ring whole and started at its top
+    yy, xx = np.mgrid[0:256, 0:256]
+    ink = np.abs(np.hypot(xx - 90, yy - 128) - 40) <= 6
+    img = np.where(ink, 0, 255).astype(np.uint8)
+    bars = page(((130, 110), (200, 110)), ((130, 146), (200, 146)))
+    img = np.minimum(img, bars)
+    strokes = extract_strokes(img)
+    assert len(strokes) == 3
+    ring = max(strokes, key=lambda s: s.length)
+    assert ring.length > 200  # the whole circumference (2 pi 40 = 251)
+    assert ring.start[1] < 95 and abs(ring.start[0] - 90) < 12  # from the top ...
+    assert ring.points[8, 0] < ring.points[0, 0]  # ... counter-clockwise: first to the left
+    assert ring is strokes[0]  # the left part is written first
+
+
+def test_bundled_hangul_match_the_jamo_stroke_counts():
+    samples = pytest.importorskip("callitools.samples")
+    misses = []
+    for name in samples.SAMPLES:
+        n = len(extract_strokes(samples.load_sample(name)))
+        if n not in samples.expected_stroke_count(name):
+            misses.append((name, n))
+    assert not misses

@@ -3,7 +3,6 @@ import matplotlib
 
 matplotlib.use("Agg")
 
-import importlib.util  # noqa: E402  TEMP until callitools.gmr exists
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
@@ -21,8 +20,6 @@ from callitools.strokes import (  # noqa: E402
     save_strokes_plot,
     stroke_samples,
 )
-
-needs_gmr = pytest.mark.skipif(importlib.util.find_spec("callitools.gmr") is None, reason="no callitools.gmr yet")
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +59,6 @@ def test_stroke_samples_run_along_the_path_with_increasing_t():
         stroke_samples(axes, [])
 
 
-@needs_gmr
 def test_retrieve_stroke_follows_the_axes_in_order(bar):
     axes = [seg((65, 25), (65, 70), index=3), seg((65, 66), (65, 105), index=1)]
     path = [(0, int(np.argmin(axes[0].endpoints[:, 1]))), (1, int(np.argmin(axes[1].endpoints[:, 1])))]
@@ -80,7 +76,6 @@ def test_retrieve_stroke_follows_the_axes_in_order(bar):
     assert r.start[1] > 95 and r.end[1] < 35
 
 
-@needs_gmr
 def test_retrieve_strokes_one_per_agent_stroke(bar):
     from callitools.agent import run_agent
 
@@ -99,7 +94,6 @@ def test_retrieval_params_are_validated():
             RetrievalParams(**bad)
 
 
-@needs_gmr
 def test_plots_draw_and_save(bar, tmp_path):
     import matplotlib.pyplot as plt
 

@@ -1,5 +1,4 @@
 """Tests of callitools.thesis: the thesis pipeline of chapter 3 end to end."""
-import importlib.util  # noqa: E402  TEMP until callitools.gmr exists
 
 import numpy as np
 import pytest
@@ -9,8 +8,6 @@ from callitools.agent import AgentParams
 from callitools.errors import InputError
 from callitools.image import load_character
 from callitools.thesis import PARAMS, default_k_max, extract_thesis
-
-pytestmark = pytest.mark.skipif(importlib.util.find_spec("callitools.gmr") is None, reason="no callitools.gmr yet")
 
 
 def page():

@@ -48,6 +48,33 @@ def fig5_0_brush_shapes() -> Any:
     return fig
 
 
+def fig5_1_droplet_drawings() -> Any:
+    """Fig. 5.1: original characters (top) and the same characters drawn with the droplet model (bottom)."""
+    import matplotlib.pyplot as plt
+
+    from ..brush import render
+    from ..extract import extract
+    from ..samples import SAMPLES, load_sample
+    from ..thickness import with_thickness
+
+    names = SAMPLES[:5]
+    fig, axes = plt.subplots(2, len(names), figsize=(2.4 * len(names), 5.2))
+    for k, name in enumerate(names):
+        ex = extract(load_sample(name), method="default", random_state=0)
+        strokes = with_thickness(ex.strokes, ex.character.thickness)
+        axes[0, k].imshow(ex.character.gray, cmap="gray", vmin=0, vmax=1)
+        axes[0, k].set_title(_roman(name))
+        axes[1, k].imshow(render(strokes, ex.character.shape, brush="droplet"), cmap="gray", vmin=0, vmax=255)
+        for ax in axes[:, k]:
+            ax.set_xticks([])
+            ax.set_yticks([])
+    axes[0, 0].set_ylabel("original")
+    axes[1, 0].set_ylabel("droplet model")
+    fig.suptitle("Fig. 5.1: original characters and the same characters drawn with the drop model (no learning)")
+    fig.tight_layout()
+    return fig
+
+
 def fig5_2_learning() -> Any:
     """Fig. 5.2: the character before learning, after 3 and after 7 iterations."""
     import matplotlib.pyplot as plt
@@ -58,7 +85,7 @@ def fig5_2_learning() -> Any:
     fig, axes = plt.subplots(1, 3, figsize=(9, 3.4))
     plot_snapshots(rep, (0, 3, 7), original=False, axes=axes)
     fig.suptitle("Fig. 5.2: (a) before learning, (b) after 3 iterations, (c) after 7 iterations (droplet brush)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.93))
     return fig
 
 
@@ -72,7 +99,7 @@ def _fig_original_and_iterations(name: str, number: str) -> Any:
     plot_snapshots(rep, (0, 3, 7), original=True, axes=axes)
     fig.suptitle(f"Fig. {number}: (a) original '{_roman(name)}', (b) before learning, (c) after 3, "
                  "(d) after 7 iterations\n(simulated droplet brush; the thesis shows the KUKA robot's drawings)")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 0.86))
     return fig
 
 
@@ -111,6 +138,7 @@ def fig5_7_overview() -> Any:
 
 FIGURES: dict = {
     "fig5_0_brush_shapes": fig5_0_brush_shapes,
+    "fig5_1_droplet_drawings": fig5_1_droplet_drawings,
     "fig5_2_learning": fig5_2_learning,
     "fig5_3_original_and_learning": fig5_3_original_and_learning,
     "fig5_4_original_and_learning": fig5_4_original_and_learning,

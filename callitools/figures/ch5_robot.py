@@ -1,4 +1,82 @@
-"""Figures of thesis chapter 5_robot (ch5_robot)."""
+"""Figures of thesis chapter 5 on the robot: the KUKA LWR writing the character (Figs. 5.3, 5.7)."""
 from __future__ import annotations
 
-FIGURES: dict = {}
+from typing import Any
+
+
+def _character() -> tuple[list, tuple[int, int]]:
+    """The bundled sample's strokes (synthetic strokes if the extractor is unavailable)."""
+    import numpy as np
+
+    try:
+        from ..extract import extract
+        from ..samples import DEFAULT_SAMPLE, sample_path
+
+        ex = extract(sample_path(DEFAULT_SAMPLE))
+        return ex.strokes, ex.character.shape
+    except Exception:  # noqa: BLE001 - the figure must draw without the extractor
+        from ..strokes import Stroke
+
+        t = np.linspace(0, 1, 60)
+        return [Stroke.from_points(np.column_stack([40 + 170 * t, 60 + 10 * t]), 12.0),
+                Stroke.from_points(np.column_stack([128 + 5 * t, 70 + 150 * t]), 14 - 8 * t)], (256, 256)
+
+
+def fig5_robot_writing() -> Any:
+    """The KUKA LWR 4+ (from its DH table) at a writing pose, the paper and the brush-tip path."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from ..robot import load_robot, plan_writing
+
+    robot = load_robot("kuka_lwr4")
+    strokes, shape = _character()
+    plan = plan_writing(strokes, robot, image_shape=shape)
+    fig = plt.figure(figsize=(10, 4.6))
+    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    k = int(np.flatnonzero(plan.contact)[len(np.flatnonzero(plan.contact)) // 2])
+    from ..robot import plot_arm
+
+    plot_arm(robot, plan.q[k], plan=plan, ax=ax)
+    ax.view_init(elev=25, azim=-60)
+    ax.set_title(f"KUKA LWR 4+ writing (t = {plan.t[k]:.1f} s)")
+    ax2 = fig.add_subplot(1, 2, 2)
+    on = plan.contact
+    air = np.where(on, np.nan, 1.0)[:, None]
+    ink = np.where(on, 1.0, np.nan)[:, None]
+    # the paper seen from behind the robot: image x = -y, image up = +x
+    ax2.plot(-(plan.tip[:, 1:2] * air), plan.tip[:, 0:1] * air, color="tab:blue", lw=0.8, ls="--", label="in the air")
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+
+    dots = [Circle((-y, x), r) for (x, y), r in zip(plan.tip[on, :2], plan.width_mm[on] / 2000)]
+    ax2.add_collection(PatchCollection(dots, color="k", lw=0, label="on the paper (disc = ink width)"))
+    ax2.plot(-(plan.tip[:, 1:2] * ink), plan.tip[:, 0:1] * ink, color="0.5", lw=0.5)
+    ax2.set_aspect("equal")
+    ax2.set_xlabel("-y (m)")
+    ax2.set_ylabel("x (m)")
+    ax2.set_title("brush tip on the paper, seen from the robot")
+    ax2.legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def fig5_robot_reachable() -> Any:
+    """Where the LWR reaches the table with the brush pointing down, and the default paper."""
+    import matplotlib.pyplot as plt
+
+    from ..robot import Paper, load_robot, plot_reachable, reachable_area
+
+    robot = load_robot("kuka_lwr4")
+    paper = Paper()
+    xs, ys, ok = reachable_area(robot, paper, step_mm=60)
+    fig, ax = plt.subplots(figsize=(5.5, 5))
+    plot_reachable(xs, ys, ok, paper, ax=ax)
+    ax.set_title("reachable with the brush down (green)")
+    return fig
+
+
+FIGURES: dict = {
+    "fig5_robot_writing": fig5_robot_writing,
+    "fig5_robot_reachable": fig5_robot_reachable,
+}

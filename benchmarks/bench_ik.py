@@ -1,0 +1,148 @@
+"""Benchmark: the writing IK of callitools.robot against a plain-numpy finite-difference IK.
+
+Both solve the same 5-D task (brush-tip position + brush axis down) on the KUKA
+LWR 4+ along the same targets, warm-started waypoint to waypoint, to the same
+tolerances. callitools uses Pinocchio's analytic frame Jacobian with DLS and
+null-space joint-limit avoidance; the peer is what a student would write with
+numpy alone: forward kinematics by the DH product, a forward-difference
+Jacobian (7 extra FK calls), the same DLS step.
+
+Run: ``python benchmarks/bench_ik.py`` (ends with one JSON line).
+"""
+from __future__ import annotations
+
+import json
+import time
+
+import numpy as np
+
+from callitools.robot import (
+    KUKA_LWR4,
+    IKParams,
+    Paper,
+    dh_forward,
+    load_robot,
+    plan_writing,
+    writing_targets,
+)
+from callitools.strokes import Stroke
+
+
+def character() -> tuple[list[Stroke], tuple[int, int], str]:
+    """The bundled sample character's strokes if extraction works, else synthetic strokes."""
+    try:
+        from callitools.extract import extract
+        from callitools.samples import DEFAULT_SAMPLE, sample_path
+
+        ex = extract(sample_path(DEFAULT_SAMPLE))
+        return ex.strokes, ex.character.shape, f"sample {DEFAULT_SAMPLE}"
+    except Exception as exc:  # noqa: BLE001 - the benchmark must run without the extractor
+        print(f"(extraction unavailable: {exc}; using synthetic strokes)")
+    t = np.linspace(0, 1, 80)
+    a = np.linspace(0, 2 * np.pi, 120)
+    strokes = [
+        Stroke.from_points(np.column_stack([30 + 190 * t, 50 + 10 * t]), 8 + 10 * np.sin(np.pi * t)),
+        Stroke.from_points(np.column_stack([128 + 5 * t, 60 + 160 * t]), 14 - 8 * t),
+        Stroke.from_points(np.column_stack([128 + 60 * np.cos(a), 170 + 50 * np.sin(a)]), 10.0),
+        Stroke.from_points(np.column_stack([40 + 170 * t, 230 - 5 * t]), 12.0),
+    ]
+    return strokes, (256, 256), "synthetic"
+
+
+def numpy_fd_ik(targets: np.ndarray, q0: np.ndarray, brush: float, params: IKParams) -> tuple[np.ndarray, int]:
+    """Plain numpy: DH forward kinematics, forward-difference Jacobian, DLS, clipping to the limits."""
+    lo, hi = np.array(KUKA_LWR4.lower), np.array(KUKA_LWR4.upper)
+    h = 1e-7
+
+    def task(q):
+        T = dh_forward(q)
+        z = T[:3, 2]
+        return T[:3, 3] + brush * z, z
+
+    Q = np.empty((len(targets), 7))
+    q = q0.copy()
+    fails = 0
+    for k, target in enumerate(targets):
+        for _ in range((params.max_iter_first if k == 0 else params.max_iter) + 1):
+            p, z = task(q)
+            ep = target - p
+            eo = np.cross(z, [0.0, 0.0, -1.0])
+            if np.linalg.norm(ep) < params.tol_position and np.arccos(np.clip(-z[2], -1, 1)) < params.tol_axis:
+                break
+            J = np.empty((5, 7))
+            for j in range(7):
+                dq = np.zeros(7)
+                dq[j] = h
+                p2, z2 = task(q + dq)
+                J[:3, j] = (p2 - p) / h
+                w = np.cross(z, (z2 - z) / h)  # angular velocity of the axis (its part normal to z)
+                J[3:, j] = w[:2]
+            e = np.concatenate([ep, eo[:2]])
+            step = J.T @ np.linalg.solve(J @ J.T + params.damping * np.eye(5), e)
+            m = np.max(np.abs(step))
+            if m > params.max_step:
+                step *= params.max_step / m
+            q = np.clip(q + step, lo, hi)
+        else:
+            fails += 1
+        Q[k] = q
+    return Q, fails
+
+
+def tip_errors(Q: np.ndarray, targets: np.ndarray, brush: float) -> np.ndarray:
+    out = np.empty(len(Q))
+    for k, q in enumerate(Q):
+        T = dh_forward(q)
+        out[k] = np.linalg.norm(T[:3, 3] + brush * T[:3, 2] - targets[k])
+    return out
+
+
+def main() -> None:
+    robot = load_robot("kuka_lwr4")
+    strokes, shape, source = character()
+    paper = Paper()
+    targets = writing_targets(strokes, paper, image_shape=shape)
+    n = len(targets.position)
+    brush = 0.12
+    lo, hi = robot.model.lowerPositionLimit, robot.model.upperPositionLimit
+    print(f"KUKA LWR 4+, {source}: {len(strokes)} strokes, {n} waypoints ({targets.contact.sum()} on the paper)")
+
+    plan_writing(strokes, robot, paper, image_shape=shape)  # warm up
+    runs = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        plan = plan_writing(strokes, robot, paper, image_shape=shape)
+        runs.append(time.perf_counter() - t0)
+    t_ours = min(runs)
+    err_ours = plan.tip_error
+    lim_ours = bool(np.all(plan.q >= lo) and np.all(plan.q <= hi))
+    vel_ours = bool(np.all(np.abs(plan.joint_velocity) <= plan.velocity_limit * (1 + 1e-9)))
+
+    t0 = time.perf_counter()
+    Q_np, fails = numpy_fd_ik(targets.position, robot.q0.copy(), brush, IKParams())
+    t_np = time.perf_counter() - t0
+    err_np = tip_errors(Q_np, targets.position, brush)
+    lim_np = bool(np.all(Q_np >= lo) and np.all(Q_np <= hi))
+
+    rows = [
+        ("callitools (Pinocchio Jacobian, DLS + null space)", t_ours, err_ours, plan.contact, lim_ours),
+        ("numpy finite-difference Jacobian, DLS", t_np, err_np, targets.contact, lim_np),
+    ]
+    print(f"{'solver':52s} {'total s':>8s} {'us/waypoint':>12s} {'max err mm (paper)':>19s} {'limits ok':>10s}")
+    for name, t, err, contact, lim in rows:
+        print(f"{name:52s} {t:8.3f} {t / n * 1e6:12.1f} {err[contact].max() * 1000:19.4f} {str(lim):>10s}")
+    print(f"speed-up: {t_np / t_ours:.1f}x; joint speeds within limits (callitools): {vel_ours}; "
+          f"numpy IK waypoints not converged: {fails}")
+    print(json.dumps({
+        "benchmark": "ik", "robot": "kuka_lwr4", "waypoints": n,
+        "callitools_s": round(t_ours, 4), "callitools_us_per_waypoint": round(t_ours / n * 1e6, 1),
+        "callitools_max_tip_error_mm": float(err_ours[plan.contact].max() * 1000),
+        "callitools_limits_ok": lim_ours, "callitools_velocity_ok": vel_ours,
+        "numpy_fd_s": round(t_np, 4), "numpy_fd_us_per_waypoint": round(t_np / n * 1e6, 1),
+        "numpy_fd_max_tip_error_mm": float(err_np[targets.contact].max() * 1000), "numpy_fd_limits_ok": lim_np,
+        "speedup": round(t_np / t_ours, 2),
+    }))
+
+
+if __name__ == "__main__":
+    main()
