@@ -53,6 +53,10 @@ parameters of :class:`AgentParams`)
 * **"Intersect"** = the two 2-sigma axis *segments* cross (each extended by
   ``intersect_tol`` px at both ends); collinear segments never intersect, they
   are the typical "end point in the Gaussian" case.
+* **"In the Gaussian"** = Mahalanobis distance to the current component at
+  most ``gaussian_mahalanobis`` (2, the ellipse the axes are drawn to), with a
+  spread floor ``gaussian_min_std`` added to its covariance, because a
+  component on a straight row of skeleton pixels has no spread across it.
 * **No candidate at all** (an isolated axis) is labelled ``case=0``: the
   current point is an end point of the stroke.  Case 3 also covers "end points
   in the Gaussian but no intersecting axis", which the thesis does not list.

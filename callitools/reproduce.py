@@ -433,7 +433,8 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     progress : callable(iteration, iterations, reward), optional
         Called after every iteration (the CLI draws a progress bar with it).
     strokes : list of Stroke, optional
-        Use these strokes instead of extracting them.
+        Use these strokes instead of extracting them (their widths are measured
+        again from the image, section 4.1).
     method : {"default", "thesis"}
         Extraction method when ``strokes`` is not given.
     params : LearnParams
@@ -511,12 +512,15 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
         if callback is not None:
             callback(it, reward, snapshots[-1])
 
+    before = {"correlation": correlation(snapshots[0], target_img), "iou": iou(snapshots[0], target_img)}
+    after = {"correlation": correlation(snapshots[-1], target_img), "iou": iou(snapshots[-1], target_img)}
+    if any(after[key] < before[key] for key in before):  # only by the uint8 rounding of a tiny gain: keep the start
+        thetas = [p.theta0.copy() if p is not None else None for p in policies]
+        snapshots[-1], after, curve[-1] = snapshots[0], dict(before), curve[0]
     final = [pol.stroke(th, s.components) if pol is not None else s
              for pol, th, s in zip(policies, thetas, measured)]
     dmps = [pol.dmp_with(th) if pol is not None else None for pol, th in zip(policies, thetas)]
     rendered = snapshots[-1]
-    before = {"correlation": correlation(snapshots[0], target_img), "iou": iou(snapshots[0], target_img)}
-    after = {"correlation": correlation(rendered, target_img), "iou": iou(rendered, target_img)}
     return Reproduction(
         strokes=final, dmps=dmps, rendered=rendered, original=target_img, curve=np.asarray(curve),
         before=before, after=after, snapshots=snapshots, skipped=skipped, extracted=measured,

@@ -76,7 +76,43 @@ def fig5_robot_reachable() -> Any:
     return fig
 
 
+def fig5_7_image_to_robot() -> Any:
+    """Fig. 5.7 from image to robot: the character, its strokes, the brush drawing, the arm writing it."""
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from .._plot import image_axes
+    from ..brush import render
+    from ..extract import extract
+    from ..robot import load_robot, plan_writing, plot_arm
+    from ..samples import DEFAULT_SAMPLE, sample_path
+    from ..strokes import plot_strokes
+
+    ex = extract(sample_path(DEFAULT_SAMPLE))
+    robot = load_robot("kuka_lwr4")
+    plan = plan_writing(ex.strokes, robot, image_shape=ex.character.shape)
+    fig = plt.figure(figsize=(13, 3.6))
+    axes = [fig.add_subplot(1, 4, i + 1) for i in range(3)] + [fig.add_subplot(1, 4, 4, projection="3d")]
+    axes[0].imshow(ex.character.gray, cmap="gray", vmin=0, vmax=1 if ex.character.gray.max() <= 1 else 255)
+    axes[0].set_title("1. the character image")
+    plot_strokes(ex.strokes, ex.character.gray, ax=axes[1])
+    axes[1].set_title(f"2. {len(ex.strokes)} strokes in writing order")
+    axes[2].imshow(render(ex.strokes, ex.character.shape), cmap="gray", vmin=0, vmax=255)
+    axes[2].set_title("3. redrawn with the droplet brush")
+    for ax in axes[:3]:
+        image_axes(ax, ex.character.shape)
+        ax.set_xticks([])
+        ax.set_yticks([])
+    k = int(np.flatnonzero(plan.contact)[-1])
+    plot_arm(robot, plan.q[k], plan=plan, ax=axes[3])
+    axes[3].view_init(elev=25, azim=-60)
+    axes[3].set_title("4. the KUKA LWR writes it")
+    fig.tight_layout()
+    return fig
+
+
 FIGURES: dict = {
     "fig5_robot_writing": fig5_robot_writing,
     "fig5_robot_reachable": fig5_robot_reachable,
+    "fig5_7_image_to_robot": fig5_7_image_to_robot,
 }
