@@ -4,8 +4,9 @@ Usage::
 
     python benchmarks/bench_reproduce.py [--dev N] [--iterations 7] [--brush droplet]
 
-* On every bundled Korean sample and on the first N strokebench dev characters
-  (256 px; skipped when /work/shared/strokebench is absent): correlation and ink
+* On every bundled Korean sample and on N strokebench dev characters spread
+  evenly over the set (which is sorted by stroke count; 256 px; skipped when
+  /work/shared/strokebench is absent): correlation and ink
   IoU of the drawing before and after learning, seconds per learning iteration
   (10 rollouts x all strokes).
 * Rendering a character (ms): ``callitools.brush.render`` against a plain peer in
@@ -87,13 +88,17 @@ def characters(n_dev: int):
     sys.path.insert(0, str(STROKEBENCH))
     import strokebench as sb
 
-    for i, ch in enumerate(sb.load_set("dev")[:n_dev]):
+    dev = sb.load_set("dev")
+    # the dev set is sorted by stroke count: take N characters spread over all of it
+    for i in np.unique(np.linspace(0, len(dev) - 1, min(n_dev, len(dev))).round().astype(int)):
+        ch = dev[i]
         yield f"dev {i:3d} ({len(ch['strokes'])} strokes)", "dev", sb.render(ch, size=256)
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dev", type=int, default=20, help="strokebench dev characters (default 20; 0 = none)")
+    ap.add_argument("--dev", type=int, default=20,
+                    help="strokebench dev characters, spread over the set (default 20; 0 = none)")
     ap.add_argument("--iterations", type=int, default=7)
     ap.add_argument("--brush", default="droplet")
     ap.add_argument("--seed", type=int, default=0)

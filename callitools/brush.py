@@ -33,7 +33,7 @@ slider can turn it off the direction of motion.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Any
 
 import numpy as np
@@ -52,14 +52,15 @@ class RenderParams:
     Attributes
     ----------
     spacing_fraction : float
-        Distance between two stamps as a fraction of the stamp's half-width ``r``.
+        Distance between two stamps as a fraction of the stamp's size ``r``.
     min_spacing, max_spacing : float
-        Bounds of that distance, pixels.
+        Bounds of that distance, pixels. At most a pixel: wider spacing leaves
+        a dotted, scalloped rim in the anti-aliased edge.
     """
 
-    spacing_fraction: float = 0.35
+    spacing_fraction: float = 0.2
     min_spacing: float = 0.5
-    max_spacing: float = 3.0
+    max_spacing: float = 1.0
 
 
 RENDER = RenderParams()
@@ -290,6 +291,14 @@ class Layer:
         return slice(self.r0, self.r1), slice(self.c0, self.c1)
 
 
+@lru_cache(maxsize=128)
+def _offsets(k: int) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """Pixel offsets (x, y) of a (2k+1) x (2k+1) square around a stamp, flat, float32."""
+    o = np.arange(-k, k + 1, dtype=np.float32)
+    oy, ox = np.meshgrid(o, o, indexing="ij")
+    return ox.ravel(), oy.ravel()
+
+
 def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *, brush: Brush,
                  antialias: bool = True, params: RenderParams = RENDER) -> Layer | None:
     """Coverage (0..1, 1 = ink) of one stroke, in its bounding window; None if it leaves no ink.
@@ -325,11 +334,10 @@ def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *
     table = brush._lut[1].astype(np.float32)
     for k in np.unique(half):
         sel = np.flatnonzero(half == k)
-        o = np.arange(-k, k + 1)
-        oy, ox = np.meshgrid(o, o, indexing="ij")
-        off = (oy * lw + ox).ravel()
-        dx = ox.ravel().astype(np.float32)[None, :] + fx[sel, None]
-        dy = oy.ravel().astype(np.float32)[None, :] + fy[sel, None]
+        ox, oy = _offsets(int(k))
+        off = (oy.astype(np.intp) * lw + ox.astype(np.intp))
+        dx = ox[None, :] + fx[sel, None]
+        dy = oy[None, :] + fy[sel, None]
         d = np.hypot(dx, dy)
         rk = rr[sel, None].astype(np.float32)
         if round_brush:

@@ -33,6 +33,7 @@ from .errors import InputError
 
 _LOG_2PI = float(np.log(2.0 * np.pi))
 _EPS_NK = 10.0 * np.finfo(np.float64).eps  # scikit-learn's guard against empty components
+_MIN_EXPONENT = -700.0  # exp(-700) ~ 1e-304: zero next to 1, but still a normal float
 
 Params = tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]
 
@@ -125,6 +126,33 @@ def check_params(weights: ArrayLike, means: ArrayLike, covariances: ArrayLike) -
 
 
 # ----------------------------------------------------------------------------- the densities
+def _log_density_2d(X: NDArray[np.float64], means: NDArray[np.float64], cov: NDArray[np.float64],
+                    ) -> NDArray[np.float64]:
+    """``ln N`` for 2-D points, component-major: shape (K, n) (the fast path of :func:`log_gaussian_density`).
+
+    For ``Sigma = [[a, b], [b, c]]`` with ``det = a c - b^2`` the Mahalanobis term is, by completing
+    the square, ``(c / det) (dx - (b / c) dy)^2 + dy^2 / c``: a handful of (K, n) array operations,
+    all components at once, no matrix inverse. Rows are components so every operation runs over
+    long contiguous rows.
+    """
+    a, b, c = cov[:, 0, 0], cov[:, 0, 1], cov[:, 1, 1]
+    det = a * c - b * b
+    if np.any(det <= 0) or np.any(a <= 0):
+        raise InputError("a covariance is not positive definite: increase reg_covar (e.g. to 1e-3)")
+    dx = X[:, 0] - means[:, 0:1]  # (K, n)
+    dy = X[:, 1] - means[:, 1:2]
+    maha = dy * (-b / c)[:, None]
+    maha += dx
+    maha *= maha
+    maha *= (c / det)[:, None]
+    dy *= dy
+    dy /= c[:, None]
+    maha += dy
+    maha *= -0.5
+    maha -= (0.5 * (2.0 * _LOG_2PI + np.log(det)))[:, None]
+    return maha
+
+
 def log_gaussian_density(X: ArrayLike, means: ArrayLike, covariances: ArrayLike) -> NDArray[np.float64]:
     """``ln N(y_i | mu_k, Sigma_k)`` for every point and every component (the factor of Eq. 2.1).
 
@@ -151,14 +179,7 @@ def log_gaussian_density(X: ArrayLike, means: ArrayLike, covariances: ArrayLike)
     cov = np.asarray(covariances, dtype=np.float64)
     d = X.shape[1]
     if d == 2:
-        a, b, c = cov[:, 0, 0], cov[:, 0, 1], cov[:, 1, 1]
-        det = a * c - b * b
-        if np.any(det <= 0) or np.any(a <= 0):
-            raise InputError("a covariance is not positive definite: increase reg_covar (e.g. to 1e-3)")
-        dx = X[:, 0:1] - means[:, 0]  # (n, K)
-        dy = X[:, 1:2] - means[:, 1]
-        maha = (c / det) * dx * dx + (a / det) * dy * dy - (2.0 * b / det) * dx * dy
-        return -0.5 * (maha + (2.0 * _LOG_2PI + np.log(det)))
+        return _log_density_2d(X, means, cov).T
     try:
         L = np.linalg.cholesky(cov)  # (K, d, d)
     except np.linalg.LinAlgError as exc:
@@ -189,11 +210,20 @@ def e_step(X: NDArray[np.float64], weights: NDArray[np.float64], means: NDArray[
     """
     with np.errstate(divide="ignore"):  # a weight of exactly 0 gives ln 0 = -inf, which is fine here
         log_w = np.log(weights)
-    lp = log_gaussian_density(X, means, covariances) + log_w
-    top = lp.max(axis=1, keepdims=True)
-    e = np.exp(lp - top)
-    s = e.sum(axis=1, keepdims=True)
-    return e / s, (top + np.log(s))[:, 0]
+    if X.shape[1] == 2:
+        lp = _log_density_2d(X, means, covariances)  # (K, n): rows are components
+    else:
+        lp = log_gaussian_density(X, means, covariances).T
+    lp += log_w[:, None]
+    top = lp.max(axis=0)  # m_i
+    lp -= top
+    # exp(-700) ~ 1e-304 is already nothing next to the largest term (1); clipping there keeps
+    # np.exp off its slow path for huge negative arguments (points far from a component).
+    np.maximum(lp, _MIN_EXPONENT, out=lp)
+    np.exp(lp, out=lp)
+    s = lp.sum(axis=0)
+    lp /= s
+    return lp.T, top + np.log(s)
 
 
 def m_step(X: NDArray[np.float64], resp: NDArray[np.float64], reg_covar: float = 1e-6) -> Params:
@@ -210,14 +240,17 @@ def m_step(X: NDArray[np.float64], resp: NDArray[np.float64], reg_covar: float =
     n, d = X.shape
     nk = resp.sum(axis=0) + _EPS_NK  # (K,)
     means = (resp.T @ X) / nk[:, None]  # Eq. 2.8
-    if d == 2:  # the same sums written out for 2-D points: no (n, K, d) temporaries
-        dx = X[:, 0:1] - means[:, 0]
-        dy = X[:, 1:2] - means[:, 1]
-        rdx = resp * dx
-        sxx = np.einsum("nk,nk->k", rdx, dx)
-        sxy = np.einsum("nk,nk->k", rdx, dy)
-        syy = np.einsum("nk,nk->k", resp * dy, dy)
-        cov = np.stack([np.stack([sxx, sxy], -1), np.stack([sxy, syy], -1)], -2) / nk[:, None, None]
+    if d == 2:  # the same sums written out for 2-D points, component-major (K, n), no (n, K, d) temporaries
+        r = resp.T
+        dx = X[:, 0] - means[:, 0:1]
+        dy = X[:, 1] - means[:, 1:2]
+        rdx = r * dx
+        cov = np.empty((means.shape[0], 2, 2))
+        cov[:, 0, 0] = np.einsum("kn,kn->k", rdx, dx)
+        cov[:, 0, 1] = cov[:, 1, 0] = np.einsum("kn,kn->k", rdx, dy)
+        dy *= dy
+        cov[:, 1, 1] = np.einsum("kn,kn->k", r, dy)
+        cov /= nk[:, None, None]
     else:
         diff = X[:, None, :] - means[None, :, :]  # (n, K, d)
         cov = np.einsum("nk,nki,nkj->kij", resp, diff, diff, optimize=True) / nk[:, None, None]  # Eq. 2.9

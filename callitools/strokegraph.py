@@ -125,6 +125,9 @@ class GraphParams:
     corner_diag : float
         A corner opens diagonally (a box corner) if both components of the unit
         bisector of its arms exceed this.
+    apex_up : float
+        A corner whose unit bisector points down more than this (both arms run
+        downwards, ``Λ``) is never one stroke.
     arm_factor : float
         The direction of a corner's arm is taken to the point this many ink
         widths along it (or its end).
@@ -138,8 +141,8 @@ class GraphParams:
     """
 
     spur_factor: float = 1.6
-    shoulder_factor: float = 2.5
-    merge_factor: float = 1.0
+    shoulder_factor: float = 2.0
+    merge_factor: float = 1.3
     dir_near: float = 0.6
     dir_far: float = 2.0
     max_bend_deg: float = 50.0
@@ -150,6 +153,7 @@ class GraphParams:
     hook_ratio: float = 0.6
     hook_taper: float = 0.8
     corner_diag: float = 0.35
+    apex_up: float = 0.85
     arm_factor: float = 2.5
     min_stroke_factor: float = 1.0
     smooth_factor: float = 0.5
@@ -692,6 +696,8 @@ def is_writable_turn(arm1: Arm, arm2: Arm, width: float, params: GraphParams) ->
       or under ``hook_ratio`` times the segment it flicks back from: 乜, 乚)
       that tapers to a tip (narrower than ``hook_taper`` x the other arm's
       width; the blunt right side of 山 is not a hook);
+    - a corner whose arms both run downwards (``Λ``, the top of 人) is two
+      strokes: a stroke does not go up one arm and come down the other;
     - a ``└`` whose two arms both meet other strokes is the bottom-left corner
       of a closed box (口, 日, 田: left side and bottom are separate strokes),
       while an open ``└`` (山, 匚, 己) is one stroke.
@@ -703,6 +709,8 @@ def is_writable_turn(arm1: Arm, arm2: Arm, width: float, params: GraphParams) ->
     b = bis / np.linalg.norm(bis)
     opening = float(np.degrees(np.arccos(np.clip(d1 @ d2, -1, 1))))
     diag = params.corner_diag
+    if b[1] > params.apex_up:  # both arms go down from the corner: Λ, a stroke never goes up and down again
+        return False
     if b[0] > diag and b[1] > diag:  # opens to the lower right: ┌
         return False
     if b[0] < -diag and b[1] < -diag:  # opens to the upper left: ┘
@@ -849,6 +857,31 @@ def _extend(xy: NDArray[np.float64], ink: NDArray[np.bool_], at_start: bool, max
     return np.vstack([extra_a[::-1], xy]) if at_start else np.vstack([xy, extra_a])
 
 
+def dot_chains(g: Graph, character: CharacterImage, comp: NDArray[np.int_]) -> list[NDArray[np.float64]]:
+    """Round dots: a blob that thins to a single pixel becomes a short chain along its major axis.
+
+    Parameters
+    ----------
+    comp : ndarray of int, shape (H, W)
+        Labels of the 8-connected ink components.
+    """
+    out = []
+    for n in sorted(g.nodes):
+        if g.kind[n] != "end" or g.degree(n) > 0:
+            continue
+        x, y = g.nodes[n]
+        lab = comp[int(round(y)), int(round(x))]
+        if lab == 0:
+            continue
+        r, c = np.nonzero(comp == lab)
+        pts = np.column_stack([c, r]).astype(float)
+        mu = pts.mean(axis=0)
+        evals, evecs = np.linalg.eigh(np.cov(pts.T) + 1e-9 * np.eye(2))
+        v = evecs[:, -1] * np.sqrt(max(evals[-1], 0.25))
+        out.append(np.array([mu - v, mu, mu + v]))
+    return out
+
+
 # --------------------------------------------------------------------------
 # the extractor
 # --------------------------------------------------------------------------
@@ -914,6 +947,8 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
     from scipy.ndimage import label
 
     comp, _ = label(character.ink, structure=np.ones((3, 3)))
+
+    chains = chains + dot_chains(g, character, comp)
     jxy = np.array([g.nodes[n] for n in g.nodes if g.kind[n] == "junction"]).reshape(-1, 2)
     pieces, corners = [], []
     for xy in chains:

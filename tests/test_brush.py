@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from callitools.brush import Droplet, Ellipse, Round, droplet_xy, get_brush, render, stamps, stroke_layer
+from callitools.brush import RENDER, Droplet, Ellipse, Round, droplet_xy, get_brush, render, stamps, stroke_layer
 from callitools.errors import InputError
 from callitools.strokes import Stroke
 
@@ -120,7 +120,7 @@ def test_render_deterministic_and_layer_matches_full():
 def test_stamps_spacing_and_heading():
     st_ = stamps([[0, 0], [0, 50]], [10, 10], Round())
     gaps = np.linalg.norm(np.diff(st_.centers, axis=0), axis=1)
-    assert gaps.max() <= 3.0 + 1e-9
+    assert gaps.max() <= RENDER.max_spacing + 1e-9
     np.testing.assert_allclose(st_.heading, np.pi / 2)
 
 

@@ -313,3 +313,61 @@ def test_e_step_log_domain_consistency():
     direct = np.exp(log_gaussian_density(X, gm.means_, gm.covariances_)) * gm.weights_
     np.testing.assert_allclose(log_prob, np.log(direct.sum(1)), rtol=1e-10)
     np.testing.assert_allclose(resp, direct / direct.sum(1, keepdims=True), atol=1e-12)
+
+
+def test_n_init_keeps_the_best_start():
+    X = _blobs(seed=14)
+    one = GaussianMixture(6, init="random", n_init=1, random_state=5, tol=1e-6, max_iter=300).fit(X)
+    three = GaussianMixture(6, init="random", n_init=3, random_state=5, tol=1e-6, max_iter=300).fit(X)
+    assert three.lower_bound_ >= one.lower_bound_  # the first of the three starts is the single start
+    with pytest.raises(InputError, match="n_init"):
+        GaussianMixture(2, n_init=0).fit(X)
+
+
+def test_get_set_params_round_trip():
+    gm = GaussianMixture(4, reg_covar=1e-3, random_state=2)
+    clone = GaussianMixture(**gm.get_params())
+    assert clone.get_params() == gm.get_params()
+    assert clone.set_params(tol=1e-5).tol == 1e-5
+    with pytest.raises(InputError, match="unknown parameter"):
+        gm.set_params(colour="red")
+
+
+def test_sample_draws_from_the_mixture():
+    gm = GaussianMixture.from_params([0.25, 0.75], [[0.0, 0.0], [10.0, 0.0]], [np.eye(2), 0.5 * np.eye(2)])
+    Y, labels = gm.sample(4000, random_state=0)
+    assert Y.shape == (4000, 2) and labels.shape == (4000,)
+    assert abs((labels == 1).mean() - 0.75) < 0.03
+    np.testing.assert_allclose(Y[labels == 1].mean(0), [10.0, 0.0], atol=0.06)
+
+
+# ----------------------------------------------------------------------------- plots and figures
+def test_plot_functions_draw(tmp_path):
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+
+    from callitools.gmm_plot import ellipse_axes, plot_bic, plot_ellipses, plot_em_step, plot_log_likelihood
+
+    X = _blobs(seed=15)
+    gm = GaussianMixture(3, random_state=0).fit(X, record=True)
+    fig, axs = plt.subplots(1, 4)
+    assert len(plot_ellipses(gm, ax=axs[0])) == 2 * 3
+    assert plot_em_step(X, gm.history_[1], ax=axs[1]) is axs[1]
+    assert len(plot_log_likelihood(gm, ax=axs[2], current=1)) == 2
+    sel = select_n_components(X, 4, random_state=0)
+    assert len(plot_bic(sel, ax=axs[3], current=2)) == 3
+    fig.savefig(tmp_path / "plots.png")
+    plt.close(fig)
+    width, height, angle = ellipse_axes(np.array([[4.0, 0.0], [0.0, 1.0]]), n_std=2.0)
+    assert (width, height) == pytest.approx((8.0, 4.0))  # 2 n_std sqrt(lambda), not 2 lambda (Eq. 3.1)
+    assert angle % 180 == pytest.approx(0.0)
+
+
+def test_chapter_2_figures():
+    pytest.importorskip("matplotlib")
+    from callitools.figures.ch2 import FIGURES
+
+    assert set(FIGURES) >= {"fig2_1_em", "fig2_2_bic", "fig2_4_gmr"}
+    for make in FIGURES.values():
+        fig = make()
+        assert fig.axes

@@ -100,3 +100,20 @@ def test_bad_input():
         gmr(object(), np.zeros((4, 1)), [0])
     with pytest.raises(InputError, match="not fitted|fitted GaussianMixture"):
         gmr(GaussianMixture(2), np.zeros((4, 1)), [0])
+
+
+def test_plot_gmr_band_and_tube():
+    pytest.importorskip("matplotlib")
+    import matplotlib.pyplot as plt
+
+    from callitools.gmm_plot import plot_gmr, plot_gmr_tube
+
+    w, m, c = _random_mixture(6, 3, 3)
+    t = np.linspace(-2, 2, 40)
+    mean, cov = gmr((w, m, c), t, [0])
+    fig, (a1, a2) = plt.subplots(1, 2)
+    line, band = plot_gmr(t, mean, cov, ax=a1, dim=1)
+    np.testing.assert_allclose(line.get_ydata(), mean[:, 1])
+    tube_line, ellipses = plot_gmr_tube(mean, cov, ax=a2, every=4)
+    assert len(ellipses) == 10
+    plt.close(fig)

@@ -176,3 +176,20 @@ def test_snapshot_iterations():
     assert snapshot_iterations(2) == [0, 2]
     assert snapshot_iterations(0) == [0]
     assert LEARN.n_rollouts == 10
+
+
+def test_chapter_4_and_5_figures():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from callitools.figures import ch4, ch5
+
+    figures = {**ch4.FIGURES, **ch5.FIGURES}
+    assert {"fig4_1_thickness", "fig4_2_droplet_drawing", "fig5_2_learning", "fig5_5_learning_curve",
+            "fig5_7_overview"} <= set(figures)
+    for name, make in figures.items():
+        fig = make()
+        assert fig.axes, name
+        plt.close(fig)

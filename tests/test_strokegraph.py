@@ -98,6 +98,12 @@ def test_widths_come_from_the_thickness_map():
 def test_an_isolated_dot_is_kept():
     img = page(((120, 120), (128, 126)), width=14)
     assert len(extract_strokes(img)) == 1
+    # a round dot thins to a single pixel: still a (short) stroke, inside the dot
+    yy, xx = np.mgrid[0:256, 0:256]
+    img = np.minimum(page(((40, 46), (200, 46))), np.where(np.hypot(xx - 128, yy - 128) <= 8, 0, 255).astype(np.uint8))
+    strokes = extract_strokes(img)
+    assert len(strokes) == 2
+    assert np.all(np.abs(strokes[1].points - 128) <= 8)
 
 
 def test_deterministic_and_random_state_ignored():
