@@ -30,7 +30,7 @@ import numpy as np
 
 from callitools.brush import get_brush, render, stamps
 from callitools.extract import extract
-from callitools.reproduce import reproduce
+from callitools.reproduction import reproduce
 from callitools.reward import iou
 from callitools.samples import SAMPLES, load_sample, sample_path
 from callitools.thickness import with_thickness

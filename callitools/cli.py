@@ -52,7 +52,7 @@ def _cmd_extract(args: argparse.Namespace) -> int:
 
 # ---------------------------------------------------------------- demo / draw / learn (chapters 4-5)
 def _progress_bar(label: str):
-    """A one-line text progress bar on stderr for :func:`callitools.reproduce.reproduce`."""
+    """A one-line text progress bar on stderr for :func:`callitools.reproduction.reproduce`."""
 
     def show(it: int, total: int, reward: float) -> None:
         done = int(round(20 * it / max(total, 1)))
@@ -69,7 +69,7 @@ def _reproduce_and_report(image, out_dir, args: argparse.Namespace, label: str) 
 
     from ._io import prepare_output_dir
     from .errors import CallitoolsError
-    from .reproduce import reproduce, write_report
+    from .reproduction import reproduce, write_report
 
     if args.iterations < 0:
         raise ValueError(f"--iterations must be >= 0, got {args.iterations}")
@@ -107,7 +107,7 @@ def _cmd_draw(args: argparse.Namespace) -> int:
 
     from ._io import check_new_file
     from .errors import CallitoolsError
-    from .reproduce import reproduce, save_image
+    from .reproduction import reproduce, save_image
 
     out = Path(args.out) if args.out else Path(args.image).with_name(Path(args.image).stem + "-drawn.png")
     check_new_file(out, force=args.force)

@@ -169,8 +169,8 @@ def log_gaussian_density(X: ArrayLike, means: ArrayLike, covariances: ArrayLike)
     Notes
     -----
     ``ln N = -1/2 (d ln 2 pi + ln|Sigma_k| + (y - mu_k)^T Sigma_k^{-1} (y - mu_k))``. For
-    ``d = 2`` (character points) the inverse and determinant of the 2 x 2 covariances are
-    written out in closed form, all components at once; otherwise a batched Cholesky
+    ``d = 2`` (character points) the 2 x 2 determinant and Mahalanobis term are written out in
+    closed form, all components at once (:func:`_log_density_2d`); otherwise a batched Cholesky
     factor ``Sigma_k = L_k L_k^T`` gives ``ln|Sigma_k| = 2 sum ln diag L_k`` and the Mahalanobis
     term ``|L_k^{-1}(y - mu_k)|^2``.
     """
@@ -755,6 +755,7 @@ def select_n_components(X: ArrayLike, k_max: int, *, strategy: str = "merge",
         merges.reverse()
     ks = np.arange(1, k_max + 1)
     ordered = tuple(models[int(k)] for k in ks)
-    bic = np.array([g.bic(X) for g in ordered])
-    ll = np.array([g.score(X) for g in ordered])
+    ll = np.array([g.score(X) for g in ordered])  # mean log-likelihood per sample
+    n = X.shape[0]
+    bic = np.array([-2.0 * n * score + g.n_parameters() * np.log(n) for g, score in zip(ordered, ll)])  # Eq. 2.11
     return Selection(ks, bic, ll, ordered, tuple(merges), strategy)

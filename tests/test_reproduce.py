@@ -4,7 +4,7 @@ import pytest
 
 from callitools.errors import InputError
 from callitools.image import load_character
-from callitools.reproduce import (
+from callitools.reproduction import (
     LEARN,
     LearnParams,
     Reproduction,

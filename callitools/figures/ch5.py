@@ -10,7 +10,7 @@ ITERATIONS = 7
 
 @lru_cache(maxsize=4)
 def _reproduction(name: str | None = None, iterations: int = ITERATIONS) -> Any:
-    from ..reproduce import reproduce
+    from ..reproduction import reproduce
     from ..samples import DEFAULT_SAMPLE, load_sample
 
     return reproduce(load_sample(name or DEFAULT_SAMPLE), iterations=iterations, seed=0)
@@ -79,7 +79,7 @@ def fig5_2_learning() -> Any:
     """Fig. 5.2: the character before learning, after 3 and after 7 iterations."""
     import matplotlib.pyplot as plt
 
-    from ..reproduce import plot_snapshots
+    from ..reproduction import plot_snapshots
 
     rep = _reproduction()
     fig, axes = plt.subplots(1, 3, figsize=(9, 3.4))
@@ -92,7 +92,7 @@ def fig5_2_learning() -> Any:
 def _fig_original_and_iterations(name: str, number: str) -> Any:
     import matplotlib.pyplot as plt
 
-    from ..reproduce import plot_snapshots
+    from ..reproduction import plot_snapshots
 
     rep = _reproduction(name)
     fig, axes = plt.subplots(1, 4, figsize=(11, 3.4))
@@ -117,7 +117,7 @@ def fig5_5_learning_curve() -> Any:
     """Fig. 5.5: reward (correlation) against the number of iterations."""
     import matplotlib.pyplot as plt
 
-    from ..reproduce import plot_curve
+    from ..reproduction import plot_curve
 
     fig, ax = plt.subplots(figsize=(6, 4))
     for name in (None, "가", "한"):
@@ -131,7 +131,7 @@ def fig5_5_learning_curve() -> Any:
 
 def fig5_7_overview() -> Any:
     """Fig. 5.7: complete overview of the stroke extraction and reproduction of a character."""
-    from ..reproduce import plot_overview
+    from ..reproduction import plot_overview
 
     return plot_overview(_reproduction())
 
