@@ -293,8 +293,8 @@ def kmeans_init(X: NDArray[np.float64], n_components: int, rng: np.random.Genera
             break
         labels = new
         counts = np.bincount(labels, minlength=n_components)
-        sums = np.zeros_like(centres)
-        np.add.at(sums, labels, X)
+        sums = np.column_stack([np.bincount(labels, weights=X[:, j], minlength=n_components)
+                                for j in range(X.shape[1])])
         filled = counts > 0
         centres[filled] = sums[filled] / counts[filled, None]  # an empty cluster keeps its centre
     resp = np.zeros((X.shape[0], n_components))

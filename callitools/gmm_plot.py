@@ -130,7 +130,7 @@ def plot_em_step(X: ArrayLike, step: Any, ax: Any = None, *, n_std: float = 2.0,
     plot_ellipses(params, ax, n_std=n_std, colors=cols)
     if title and isinstance(step, EMStep):
         ax.set_title(f"iteration {step.iteration}: mean log-likelihood {step.log_likelihood:.3f}")
-    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_aspect("equal")
     return ax
 
 

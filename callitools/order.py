@@ -82,6 +82,8 @@ class OrderParams:
     cut_spill : float
         A stroke may have this fraction of its points across a cut between two
         parts of a character (rule 1).
+    tail_spill : float
+        ... or this fraction, if the part across is the stroke's tail (rule 1).
     cross_margin : float
         Two strokes cross if they meet at least this many ink widths away from
         the ends of both.
@@ -110,6 +112,7 @@ class OrderParams:
     taper_ratio: float = 1.15
     same_row: float = 1.0
     cut_spill: float = 0.15
+    tail_spill: float = 0.4
     cross_margin: float = 0.8
     shared_start: float = 1.5
     touch: float = 0.75
@@ -257,11 +260,13 @@ def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params:
          touch: NDArray[np.bool_]) -> list[list[int]]:
     """Split a group by a line across ``axis`` (0: a vertical line, left | right; 1: top / bottom).
 
-    A line is a cut if every stroke lies on one side of it, but for at most
-    ``cut_spill`` of its points (Kai-style strokes reach a little into the
-    neighbouring part), no touching strokes are separated, and both sides hold
-    strokes.  Of all cuts the one with the fewest spilled points is taken (the
-    middle of the best run); the caller cuts the two sides again.
+    Each stroke belongs to the side where it starts.  A line is a cut if every
+    stroke stays on its side, but for at most ``cut_spill`` of its points, or
+    for a tail of at most ``tail_spill`` of its points (the rising last stroke
+    of 土 or 扌 runs on under the right part: it *starts* on the left); no bound
+    strokes (:func:`bound_pairs`) are separated; and both sides hold strokes.
+    Of all cuts the one with the least spill is taken (the middle of the best
+    run); the caller cuts the two sides again.
 
     Returns
     -------
@@ -273,27 +278,33 @@ def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params:
     hi = max(float(c.max()) for c in coords)
     ids = np.array(idx)
     cs = np.arange(lo + width, hi - width + 1e-9, 1.0)
+    starts = np.array([c[0] for c in coords])
     # fracs[k, m]: share of stroke k's points before the line at cs[m]
     fracs = np.array([np.searchsorted(np.sort(p), cs) / len(p) for p in coords]).reshape(len(idx), len(cs))
     best: tuple[float, list[float]] | None = None
     for m, c in enumerate(cs):
-        f = fracs[:, m]
-        if np.any((f > params.cut_spill) & (f < 1 - params.cut_spill)):
-            continue
-        first = f >= 0.5
+        first = starts < c
         if first.all() or not first.any():
+            continue
+        spill = np.where(first, 1 - fracs[:, m], fracs[:, m])
+        ok = spill <= params.cut_spill
+        for k in np.nonzero(~ok & (spill <= params.tail_spill))[0]:
+            across = (coords[k] < c) != first[k]
+            n_own = int(np.argmax(across))  # points before the first one across the line
+            ok[k] = bool(across[n_own:].all())
+        if not ok.all():
             continue
         if touch[np.ix_(ids[first], ids[~first])].any():
             continue
-        spill = float(np.minimum(f, 1 - f).sum())
-        if best is None or spill < best[0] - 1e-9:
-            best = (spill, [float(c)])
-        elif abs(spill - best[0]) <= 1e-9:
+        total = float(spill.sum())
+        if best is None or total < best[0] - 1e-9:
+            best = (total, [float(c)])
+        elif abs(total - best[0]) <= 1e-9:
             best[1].append(float(c))
     if best is None:
         return [idx]
     c = float(np.median(best[1]))
-    first_side = [i for i in idx if np.mean(strokes[i].points[:, axis] < c) >= 0.5]
+    first_side = [i for i, st in zip(idx, starts) if st < c]
     return [first_side, [i for i in idx if i not in first_side]]
 
 

@@ -1,7 +1,7 @@
 """callitools.gmm against scikit-learn, EM's properties, model selection, bad inputs."""
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from callitools.errors import InputError
@@ -129,12 +129,27 @@ def test_em_properties(seed, K, n, collinear):
     np.testing.assert_allclose(gm.covariances_, np.swapaxes(gm.covariances_, 1, 2))
     assert np.all(np.linalg.eigvalsh(gm.covariances_) > 0)
     ll = np.array([step.log_likelihood for step in gm.history_])
-    # EM never decreases the log-likelihood (up to floating point rounding of a sum of n terms)
+    # EM never decreases the log-likelihood. With reg_covar > 0 the M-step is Eq. 2.9 plus
+    # reg_covar * I, a near-maximizer rather than the maximizer, which can cost ~1e-10 (relative)
+    # on pixel-like data; test_em_without_regularization_is_monotone checks the exact EM.
     assert np.all(np.diff(ll) >= -1e-9 * np.maximum(1.0, np.abs(ll[1:])))
     assert ll[-1] == pytest.approx(gm.score(X), rel=1e-12, abs=1e-12)
     np.testing.assert_allclose(ll[:-1], gm.lower_bounds_)
     resp = gm.predict_proba(X)
     np.testing.assert_allclose(resp.sum(1), 1.0)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), K=st.integers(1, 4), n=st.integers(40, 150))
+def test_em_without_regularization_is_monotone(seed, K, n):
+    rng = np.random.default_rng(seed)
+    X = rng.normal(size=(n, 2)) * rng.uniform(0.1, 10, size=2)
+    try:
+        gm = GaussianMixture(K, reg_covar=0.0, random_state=seed, tol=1e-8, max_iter=60).fit(X, record=True)
+    except InputError:  # a component collapsed onto too few points: singular without regularization
+        assume(False)
+    ll = np.array([step.log_likelihood for step in gm.history_])
+    assert np.all(np.diff(ll) >= -1e-13 * np.maximum(1.0, np.abs(ll[1:])))
 
 
 def test_history_steps_through_em():

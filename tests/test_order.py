@@ -5,6 +5,7 @@ from hypothesis import strategies as st
 
 from callitools.order import (
     OrderParams,
+    _is_top_right_dot,
     is_closed,
     order_strokes,
     orient_stroke,
@@ -86,6 +87,10 @@ def test_left_part_before_right_part_even_if_the_right_starts_higher():
     right = [line((140, 30), (220, 30)), line((180, 30), (180, 220))]
     order = order_strokes(left + right)
     assert set(order[:2]) == {0, 1} and set(order[2:]) == {2, 3}
+    # the left part's last stroke may rise into the right part (土 in 地): it still belongs to the left
+    rising = line((40, 200), (172, 165), w0=14, w1=5)
+    order = order_strokes([orient_stroke(s) for s in left + right + [rising]])
+    assert set(order[:3]) == {0, 1, 4} and set(order[3:]) == {2, 3}
 
 
 def test_shared_start_closed_frame_side_first_open_frame_top_first():
@@ -105,8 +110,10 @@ def test_top_right_dot_is_written_last():
     order = order_strokes(strokes)
     assert order[-1] == 3
     # the same short stroke as a 丿 (down to the left) is not a dot
-    strokes[3] = line((212, 35), (190, 57))
-    assert order_strokes(strokes)[-1] != 3
+    box = np.array([40.0, 30.0, 228.0, 225.0])
+    assert _is_top_right_dot(strokes[3], strokes, box, W, OrderParams())
+    pie = line((212, 35), (190, 57))
+    assert not _is_top_right_dot(pie, strokes[:3] + [pie], box, W, OrderParams())
 
 
 @settings(max_examples=30, deadline=None)

@@ -173,7 +173,7 @@ def fig2_4_gmr() -> Any:
     a3.plot(data[:, 1], data[:, 2], ".", color="0.6", markersize=2)
     plot_gmr_tube(mean, cov, ax=a3, every=4)
     a3.set_ylim(a3.get_ylim()[::-1])
-    a3.set_aspect("equal", adjustable="datalim")
+    a3.set_aspect("equal")
     a3.set_title("the trajectory and its 2-sigma tube", fontsize=9)
     return fig
 
