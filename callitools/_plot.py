@@ -18,8 +18,16 @@ def get_ax(ax: Any = None, **subplot_kw: Any) -> Any:
     return ax
 
 
-def image_axes(ax: Any, shape: tuple[int, int]) -> None:
-    """Pixel axes for a character: x to the right, y downwards, equal aspect."""
+def image_axes(ax: Any, shape: tuple[int, ...] | None) -> None:
+    """Pixel axes for a character: x to the right, y downwards, equal aspect.
+
+    With ``shape=None`` the limits are left to matplotlib (only aspect and y direction are set).
+    """
+    if shape is None:
+        ax.set_aspect("equal")
+        if not ax.yaxis_inverted():
+            ax.invert_yaxis()
+        return
     h, w = shape[:2]
     ax.set_xlim(-0.5, w - 0.5)
     ax.set_ylim(h - 0.5, -0.5)

@@ -482,12 +482,7 @@ def plot_agent_step(axes: list[MajorAxis], step: AgentStep, *, points: NDArray[n
     ax.plot(*step.point, "o", color="tab:red", ms=7, mfc="none", mew=2)
     case = "" if step.case is None else f" case {step.case}"
     ax.set_title(f"stroke {step.stroke + 1}, pass {step.search_pass}: {step.action}{case}", fontsize=9)
-    if image_shape is not None:
-        image_axes(ax, image_shape)
-    else:
-        ax.set_aspect("equal")
-        if not ax.yaxis_inverted():
-            ax.invert_yaxis()
+    image_axes(ax, image_shape)
     return ax
 
 
@@ -557,10 +552,5 @@ def plot_agent_strokes(axes: list[MajorAxis], result: AgentResult, *, points: ND
         ax.annotate(str(i + 1), s.start, color="white", fontsize=8, ha="center", va="center",
                     bbox=dict(boxstyle="circle,pad=0.2", fc=c, ec="none"))
     ax.set_title(f"{len(result.strokes)} strokes found by the agent", fontsize=9)
-    if image_shape is not None:
-        image_axes(ax, image_shape)
-    else:
-        ax.set_aspect("equal")
-        if not ax.yaxis_inverted():
-            ax.invert_yaxis()
+    image_axes(ax, image_shape)
     return ax

@@ -30,7 +30,8 @@ Order of the strokes (:func:`order_strokes`):
    start at about the same height (within ``same_row`` ink widths), then the
    left one first.
 3. **Horizontal before vertical where they cross** (十, 王): where two strokes
-   cross, the one that is more horizontal at the crossing goes first.
+   cross, the one that is more horizontal at the crossing goes first (not a
+   rising stroke: the 提 of 扌 comes after the vertical it crosses).
 4. **A dot at the top right is written last** (戈, 尤, 犬, 成): a short
    free stroke going down to the right in the top-right corner of its group.
 5. **Two strokes that start at one corner**: the left side first if the
@@ -87,6 +88,9 @@ class OrderParams:
     cross_margin : float
         Two strokes cross if they meet at least this many ink widths away from
         the ends of both.
+    rising_min_deg : float
+        At a crossing, a stroke rising to the right by more than this is a
+        rising stroke (提), not a horizontal (rule 3).
     touch : float
         Strokes closer than this (ink widths) touch and stay in one group.
     shared_start : float
@@ -114,6 +118,7 @@ class OrderParams:
     cut_spill: float = 0.15
     tail_spill: float = 0.4
     cross_margin: float = 0.8
+    rising_min_deg: float = 12.0
     shared_start: float = 1.5
     touch: float = 0.75
     runs_below: float = 1.5
@@ -246,13 +251,21 @@ def _shared_start(a: Stroke, b: Stroke, width: float, params: OrderParams) -> in
 
 
 def _crossing_rule(a: Stroke, b: Stroke, width: float, params: OrderParams) -> int:
-    """Rule 3: where two strokes cross, the more horizontal one first; 0 if they do not cross."""
+    """Rule 3: where two strokes cross, the more horizontal one first; 0 if they do not cross.
+
+    A rising stroke (提, going up to the right at the crossing) is not a
+    horizontal: it comes after the vertical it crosses (扌), so the rule does not
+    apply to it and the position rule decides.
+    """
     t = crossing(a, b, width, params.cross_margin)
     if t is None:
         return 0
     ha, hb = abs(t[0, 0]), abs(t[1, 0])  # horizontality at the crossing
     if abs(ha - hb) <= 0.2:
         return 0
+    flatter = t[0] if ha > hb else t[1]
+    if flatter[0] * flatter[1] < 0 and abs(flatter[1]) > np.sin(np.radians(params.rising_min_deg)):
+        return 0  # a rising stroke, written in its own place
     return -1 if ha > hb else 1
 
 

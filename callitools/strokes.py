@@ -257,12 +257,7 @@ def plot_strokes(strokes: list[Stroke], image: Any = None, ax: Any = None, *, nu
         if numbers and len(p):
             ax.annotate(str(i + 1), p[0], color="white", fontsize=8, ha="center", va="center",
                         bbox=dict(boxstyle="circle,pad=0.2", fc=c, ec="none"))
-    if shape is not None:
-        image_axes(ax, shape)
-    else:
-        ax.set_aspect("equal")
-        if not ax.yaxis_inverted():
-            ax.invert_yaxis()
+    image_axes(ax, shape)
     return ax
 
 

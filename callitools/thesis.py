@@ -202,12 +202,7 @@ def plot_points(points: np.ndarray, *, ax: Any = None, image_shape: tuple[int, i
     ax = get_ax(ax)
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     ax.plot(pts[:, 0], pts[:, 1], ".", color=color, ms=ms, zorder=0)
-    if image_shape is not None:
-        image_axes(ax, image_shape)
-    else:
-        ax.set_aspect("equal")
-        if not ax.yaxis_inverted():
-            ax.invert_yaxis()
+    image_axes(ax, image_shape)
     return ax
 
 

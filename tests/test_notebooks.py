@@ -16,8 +16,12 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
     assert not any(c.get("outputs") for c in nb.cells if c.cell_type == "code"), "strip outputs before committing"
     monkeypatch.setenv("MPLBACKEND", "Agg")
     monkeypatch.setenv("CALLITOOLS_NOTEBOOK_TEST", "1")
+    from jupyter_client import KernelManager
+
+    # IPC sockets in tmp_path: no TCP port races between kernels started at the same time.
+    km = KernelManager(kernel_name="python3", transport="ipc", ip=str(tmp_path / "kernel"))
     client = nbclient.NotebookClient(
-        nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}
+        nb, km=km, timeout=300, startup_timeout=120, resources={"metadata": {"path": str(path.parent)}}
     )
     client.execute()
     assert os.path.exists(path)
