@@ -18,8 +18,13 @@ def _progress(message: str) -> None:
 
 # ---------------------------------------------------------------- figures (all chapters)
 def _cmd_figures(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .errors import InputError
     from .figures import generate
 
+    if Path(args.out).exists() and not Path(args.out).is_dir():
+        raise InputError(f"{args.out} exists and is not a folder: choose another --out")
     written = generate(args.out, args.only or None, progress=lambda n: _progress(f"  drawing {n}"))
     print(f"wrote {len(written)} figures to {args.out}/")
     return 0
@@ -34,6 +39,8 @@ def _cmd_extract(args: argparse.Namespace) -> int:
 
     json_path = check_new_file(args.json, force=args.force) if args.json else None
     plot_path = check_new_file(args.plot, force=args.force) if args.plot else None
+    if plot_path is not None:
+        _check_image_suffix(args.plot, "--plot")
     res = extract(args.image, method=args.method, random_state=args.seed)
     lengths = ", ".join(f"{s.length:.0f}" for s in res.strokes)
     print(f"{args.image}: {len(res.strokes)} strokes ({args.method} method), lengths in px: {lengths}")
@@ -72,7 +79,8 @@ def _reproduce_and_report(image, out_dir, args: argparse.Namespace, label: str) 
     from .reproduction import reproduce, write_report
 
     if args.iterations < 0:
-        raise ValueError(f"--iterations must be >= 0, got {args.iterations}")
+        raise ValueError(f"--iterations must be 0 or more, got {args.iterations}: "
+                         "pass e.g. --iterations 7 (0 only redraws)")
     out = prepare_output_dir(out_dir, force=args.force)
     t0 = time.perf_counter()
     _progress(f"callitools: {label}: extracting strokes, drawing with the {args.brush} brush, "
@@ -105,12 +113,16 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def _cmd_draw(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from PIL import Image
+
     from ._io import check_new_file
-    from .errors import CallitoolsError
+    from .errors import CallitoolsError, InputError
     from .reproduction import reproduce, save_image
 
     out = Path(args.out) if args.out else Path(args.image).with_name(Path(args.image).stem + "-drawn.png")
     check_new_file(out, force=args.force)
+    if out.suffix.lower() not in Image.registered_extensions():
+        raise InputError(f"--out {out}: give an image file name, e.g. ending in .png or .jpg")
     try:
         rep = reproduce(args.image, iterations=0, seed=args.seed, brush=args.brush)
     except (CallitoolsError, ValueError, OSError):
@@ -129,7 +141,7 @@ def _cmd_learn(args: argparse.Namespace) -> int:
 
     out = args.out or str(Path(args.image).with_name(Path(args.image).stem + "-learned"))
     if not Path(args.image).is_file():
-        raise ValueError(f"no such image file: {args.image}")
+        raise ValueError(f"no such image file: {args.image} (check the path and the current folder)")
     return _reproduce_and_report(args.image, out, args, f"learn on {args.image}")
 
 
@@ -154,8 +166,28 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line, like every other callitools error."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"callitools: error: {message} (see '{self.prog} --help')\n")
+
+
+def _check_image_suffix(path: str, option: str) -> None:
+    """Refuse, before any work, an output file name matplotlib/Pillow cannot write."""
+    from pathlib import Path
+
+    from .errors import InputError
+
+    if Path(path).suffix.lower() not in _IMAGE_SUFFIXES:
+        raise InputError(f"{option} {path}: give a file name ending in {', '.join(_IMAGE_SUFFIXES)}")
+
+
+_IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg", ".tif", ".tiff", ".webp", ".eps", ".ps")  # matplotlib
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = _Parser(
         prog="callitools",
         description="Robotic calligraphy from character images (reproduces the 2015 Dortmund thesis).",
     )
@@ -227,6 +259,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("callitools: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # a bug: still one line for the user; CALLITOOLS_DEBUG=1 shows the traceback
+        import os
+
+        if os.environ.get("CALLITOOLS_DEBUG"):
+            raise
+        print(f"callitools: error: unexpected {exc.__class__.__name__}: {exc} (this is a bug: please report it; "
+              "set CALLITOOLS_DEBUG=1 for the traceback)", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -156,6 +156,10 @@ class DMPParams:
     def __post_init__(self) -> None:
         if isinstance(self.n_basis, bool) or not isinstance(self.n_basis, (int, np.integer)) or self.n_basis < 1:
             raise InputError(f"n_basis must be a positive integer, got {self.n_basis!r}")
+        for name in ("alpha", "z_end", "width_factor"):
+            value = getattr(self, name)
+            if isinstance(value, (bool, str, bytes)) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise InputError(f"{name} must be a number, got {value!r}")
         if not (np.isfinite(self.alpha) and self.alpha > 0):
             raise InputError(f"alpha must be a positive number, got {self.alpha!r}")
         if not (0.0 < self.z_end < 1.0):
@@ -212,7 +216,10 @@ def _as_trajectory(Y: ArrayLike, n: int) -> NDArray[np.float64]:
 def _as_point(p: ArrayLike | None, d: int, name: str, default: NDArray[np.float64]) -> NDArray[np.float64]:
     if p is None:
         return default
-    p = np.asarray(p, dtype=float).reshape(-1) if np.ndim(p) else np.full(d, float(p))
+    try:
+        p = np.asarray(p, dtype=float).reshape(-1) if np.ndim(p) else np.full(d, float(p))
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"{name} must be {d} numbers (one per dimension): {exc}") from exc
     if p.shape != (d,):
         raise InputError(f"{name} must have {d} values (one per dimension), got {p.size}")
     if not np.all(np.isfinite(p)):
@@ -438,10 +445,15 @@ class DMP:
         return self.theta
 
     def _weights_from_theta(self, theta: ArrayLike) -> NDArray[np.float64]:
-        theta = np.asarray(theta, dtype=float)
+        try:
+            theta = np.asarray(theta, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"theta must be a vector of numbers: {exc}") from exc
         N, d = self.weights_.shape
         if theta.shape != (N * d,):
             raise InputError(f"theta must have shape ({N * d},) = n_basis * n_dims, got {theta.shape}")
+        if not np.all(np.isfinite(theta)):
+            raise InputError("theta contains NaN or infinite values: check the reward or the exploration")
         return theta.reshape(d, N).T
 
     def with_theta(self, theta: ArrayLike) -> DMP:

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .errors import InputError
+from .gmm import check_random_state
 from .image import CharacterImage, load_character
 from .strokes import Stroke
 
@@ -88,6 +89,7 @@ def extract(image: Any, *, method: str = "default", random_state: int | None = 0
         raise InputError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
     fn = _method_function(method)
     _check_params(fn, method, params)
+    check_random_state(random_state)
     character = image if isinstance(image, CharacterImage) else load_character(image)
     strokes, details = fn(character, random_state=random_state, **params)
     return Extraction(strokes=strokes, character=character, method=method, details=details)

@@ -84,6 +84,27 @@ def check_data(X: ArrayLike, *, n_components: int | None = None, n_features: int
     return arr
 
 
+def check_random_state(random_state: Any, name: str = "random_state") -> np.random.Generator:
+    """``np.random.default_rng(random_state)``, or an :class:`InputError` that says what a seed may be.
+
+    Accepts None, a non-negative int (or sequence of them), a ``SeedSequence``/``BitGenerator`` or a
+    ``Generator`` (which is returned as is).
+    """
+    try:
+        return np.random.default_rng(random_state)
+    except (TypeError, ValueError) as exc:
+        raise InputError(
+            f"{name} must be None, a non-negative integer or a numpy Generator, got {random_state!r}"
+        ) from exc
+
+
+def _check_number(value: Any, name: str) -> float:
+    """``float(value)`` for a real number (not a string or bool), else an :class:`InputError`."""
+    if isinstance(value, (bool, str, bytes)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise InputError(f"{name} must be a number, got {value!r}")
+    return float(value)
+
+
 def _check_n_components(n_components: Any, name: str = "n_components") -> int:
     if isinstance(n_components, bool) or not isinstance(n_components, (int, np.integer)):
         raise InputError(f"{name} must be a positive integer, got {n_components!r}")
@@ -453,9 +474,9 @@ class GaussianMixture:
 
     def _check_hyperparameters(self) -> None:
         _check_n_components(self.n_components)
-        if not (np.isfinite(self.reg_covar) and self.reg_covar >= 0):
+        if not (np.isfinite(_check_number(self.reg_covar, "reg_covar")) and self.reg_covar >= 0):
             raise InputError(f"reg_covar must be a finite number >= 0, got {self.reg_covar!r}")
-        if not (np.isfinite(self.tol) and self.tol >= 0):
+        if not (np.isfinite(_check_number(self.tol, "tol")) and self.tol >= 0):
             raise InputError(f"tol must be a finite number >= 0, got {self.tol!r}")
         if isinstance(self.max_iter, bool) or not isinstance(self.max_iter, (int, np.integer)) or self.max_iter < 0:
             raise InputError(f"max_iter must be an integer >= 0, got {self.max_iter!r}")
@@ -519,7 +540,7 @@ class GaussianMixture:
             return self
         K = int(self.n_components)
         X = check_data(X, n_components=K)
-        rng = np.random.default_rng(self.random_state)
+        rng = check_random_state(self.random_state)
         best = None
         for _ in range(self.n_init):  # several starts: keep the one with the highest lower bound (as sklearn)
             if self.init == "kmeans++":
@@ -588,7 +609,9 @@ class GaussianMixture:
                ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
         """Draw ``n_samples`` points and their component labels from the mixture (Eq. 2.3)."""
         self._check_fitted()
-        rng = np.random.default_rng(random_state)
+        if isinstance(n_samples, bool) or not isinstance(n_samples, (int, np.integer)) or n_samples < 0:
+            raise InputError(f"n_samples must be an integer >= 0, got {n_samples!r}")
+        rng = check_random_state(random_state)
         labels = rng.choice(self.weights_.shape[0], size=n_samples, p=self.weights_)
         L = np.linalg.cholesky(self.covariances_)
         z = rng.standard_normal((n_samples, self.means_.shape[1]))
@@ -735,7 +758,7 @@ def select_n_components(X: ArrayLike, k_max: int, *, strategy: str = "merge",
     X = check_data(X, n_components=k_max)
     if strategy not in ("merge", "independent"):
         raise InputError(f"strategy must be 'merge' or 'independent', got {strategy!r}")
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     hyper = {"reg_covar": reg_covar, "tol": tol, "max_iter": max_iter, "init": init}
     models: dict[int, GaussianMixture] = {}
     merges: list[tuple[int, int]] = []

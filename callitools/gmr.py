@@ -92,7 +92,10 @@ def conditional(gmm: Any, x_in: ArrayLike, in_dims: Sequence[int] | int,
     w, mu, cov = mixture_params(gmm)
     d = mu.shape[1]
     ins, outs = _split_dims(in_dims, d, out_dims)
-    x = np.asarray(x_in, dtype=np.float64)
+    try:
+        x = np.asarray(x_in, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"x_in must be an array of numbers, shape (n, {ins.size}): {exc}") from exc
     if x.ndim == 1 and ins.size == 1:
         x = x[:, None]  # a plain vector of inputs, e.g. time steps
     if x.ndim != 2 or x.shape[1] != ins.size:

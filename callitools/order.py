@@ -21,11 +21,14 @@ Direction of one stroke (:func:`orient_stroke`):
 Order of the strokes (:func:`order_strokes`):
 
 1. **Left part before right part, top part before bottom part.**  The strokes
-   are split recursively into groups whose extents do not overlap (an X-Y cut
-   on the strokes, not on the pixels): side by side groups are written left to
-   right (가: ㄱ before ㅏ; 好: 女 before 子), stacked groups top to bottom
-   (한: ㅎ, ㅏ, then ㄴ).
-2. Inside a group that cannot be cut, **top to bottom, then left to right**:
+   are split recursively by straight cut lines (an X-Y cut on the strokes, not
+   on the pixels): each stroke belongs to the side where it starts and may
+   reach across the line only a little, or with its tail (the rising last
+   stroke of 土 in 地 runs on under the right part); strokes that cross or
+   start together stay on one side.  Side by side parts are written left to
+   right (가: ㄱ before ㅏ; 好: 女 before 子), stacked parts top to bottom
+   (한: ㅎ and ㅏ, then ㄴ); of the two possible cuts the cleaner one is taken.
+2. Inside a part that cannot be cut, **top to bottom, then left to right**:
    strokes are compared by their start point, the upper one first unless both
    start at about the same height (within ``same_row`` ink widths), then the
    left one first.
@@ -33,7 +36,7 @@ Order of the strokes (:func:`order_strokes`):
    cross, the one that is more horizontal at the crossing goes first (not a
    rising stroke: the 提 of 扌 comes after the vertical it crosses).
 4. **A dot at the top right is written last** (戈, 尤, 犬, 成): a short
-   free stroke going down to the right in the top-right corner of its group.
+   free stroke going down to the right in the top-right corner of its part.
 5. **Two strokes that start at one corner**: the left side first if the
    frame closes (口, 日, 月), the top first if the left side runs on far below
    it (尸, 卩, 厂, 石).
@@ -41,9 +44,14 @@ Order of the strokes (:func:`order_strokes`):
    inside it: rule 2 gives this, because it starts lower than the strokes
    inside.
 
-Inside a group the pairwise rules 2, 3 and 5 vote (each stroke scores how
-many others it precedes), which keeps the order well defined when two rules
-disagree.
+Inside a part, rules 3 and 5 are constraints (a stroke waits for the strokes
+it must follow) and rule 2 chooses among the strokes that may come next; when
+the constraints contradict each other rule 2 alone decides
+(:func:`_order_group`).
+
+Not covered: the Korean habit of writing the left bars of ㅓ/ㅕ/ㅔ before
+the vertical (CJK writes such bars after the vertical, as in 彐), and
+exceptions such as 九 (丿 first) or 火 (the two dots first).
 
 References
 ----------
@@ -118,7 +126,7 @@ class OrderParams:
     cut_spill: float = 0.15
     tail_spill: float = 0.4
     cross_margin: float = 0.8
-    rising_min_deg: float = 12.0
+    rising_min_deg: float = 25.0
     shared_start: float = 1.5
     touch: float = 0.75
     runs_below: float = 1.5
@@ -203,9 +211,12 @@ def crossing(a: Stroke, b: Stroke, width: float, margin: float) -> NDArray[np.fl
     pa, pb = a.points, b.points
     if len(pa) < 3 or len(pb) < 3:
         return None
-    d = np.linalg.norm(pa[:, None, :] - pb[None, :, :], axis=2)
-    i, j = np.unravel_index(int(np.argmin(d)), d.shape)
-    if d[i, j] > 0.5 * width:
+    from scipy.spatial import cKDTree
+
+    d, nearest = cKDTree(pb).query(pa, k=1)
+    i = int(np.argmin(d))
+    j = int(nearest[i])
+    if d[i] > 0.5 * width:
         return None
     sa = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(pa, axis=0), axis=1))])
     sb = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(pb, axis=0), axis=1))])
@@ -270,7 +281,7 @@ def _crossing_rule(a: Stroke, b: Stroke, width: float, params: OrderParams) -> i
 
 
 def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params: OrderParams,
-         touch: NDArray[np.bool_]) -> list[list[int]]:
+         touch: NDArray[np.bool_]) -> tuple[list[list[int]], float]:
     """Split a group by a line across ``axis`` (0: a vertical line, left | right; 1: top / bottom).
 
     Each stroke belongs to the side where it starts.  A line is a cut if every
@@ -283,8 +294,10 @@ def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params:
 
     Returns
     -------
-    list of list of int
+    parts : list of list of int
         One group (``[idx]``) if there is no cut, else the two sides, first side first.
+    spill : float
+        The spill of the cut (inf if there is none).
     """
     coords = [strokes[i].points[:, axis] for i in idx]
     lo = min(float(c.min()) for c in coords)
@@ -315,10 +328,10 @@ def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params:
         elif abs(total - best[0]) <= 1e-9:
             best[1].append(float(c))
     if best is None:
-        return [idx]
+        return [idx], np.inf
     c = float(np.median(best[1]))
     first_side = [i for i, st in zip(idx, starts) if st < c]
-    return [first_side, [i for i in idx if i not in first_side]]
+    return [first_side, [i for i in idx if i not in first_side]], best[0]
 
 
 def touching(strokes: list[Stroke], dist: float) -> NDArray[np.bool_]:
@@ -375,10 +388,11 @@ def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) ->
     def rec(idx: list[int], depth: int) -> list[int]:
         if len(idx) <= 1 or depth > 40:
             return _order_group(idx, strokes, width, params)
-        for axis in (0, 1):  # left | right first, then top / bottom
-            parts = _cut(idx, strokes, axis, width, params, touch)
-            if len(parts) > 1:
-                return [k for grp in parts for k in rec(grp, depth + 1)]
+        # the cleaner of the two cuts (left | right wins a tie)
+        (cols, spill_c), (rows, spill_r) = (_cut(idx, strokes, axis, width, params, touch) for axis in (0, 1))
+        parts = cols if spill_c <= spill_r else rows
+        if len(parts) > 1:
+            return [k for grp in parts for k in rec(grp, depth + 1)]
         return _order_group(idx, strokes, width, params)
 
     # rule 4 for the whole character: a dot at its right edge, near the top, is written last

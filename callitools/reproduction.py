@@ -48,6 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .brush import Brush, Layer, get_brush, stroke_layer, to_image
 from .errors import InputError
+from .gmm import check_random_state
 from .reward import correlation, correlation_from_sums, ink_intensity, iou
 from .strokes import Stroke
 from .thickness import THICKNESS, ThicknessParams, thickness_circles, widths_along, with_thickness
@@ -455,10 +456,12 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     """
     from .image import CharacterImage, load_character
 
-    if int(iterations) != iterations or iterations < 0:
+    if (isinstance(iterations, (bool, str, bytes)) or not isinstance(iterations, (int, float, np.integer, np.floating))
+            or int(iterations) != iterations or iterations < 0):
         raise InputError(f"iterations must be a whole number >= 0, got {iterations!r}")
     iterations = int(iterations)
     b = get_brush(brush)
+    check_random_state(seed, "seed")  # fail before the extraction, not after it
     extraction = None
     if strokes is None:
         from .extract import extract
@@ -478,7 +481,7 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     policies, skipped = encode_strokes(measured, params)
     target_img = _target_image(character)
     target = ink_intensity(target_img)
-    rng = np.random.default_rng(seed)
+    rng = check_random_state(seed, "seed")
 
     thetas = [p.theta0.copy() if p is not None else None for p in policies]
     current = [p.stroke(p.theta0) if p is not None else s for p, s in zip(policies, measured)]

@@ -58,6 +58,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import InputError
+from .gmm import check_random_state
 
 __all__ = [
     "PowerParams", "PIBBParams", "PolicySearchResult", "power", "pibb", "reward_weights", "power_update",
@@ -258,7 +259,12 @@ def power_update(
 
 # ----------------------------------------------------------------------------- the loop
 def _exploration_cov(exploration: ArrayLike, D: int) -> NDArray[np.float64]:
-    e = np.asarray(exploration, dtype=float)
+    try:
+        e = np.asarray(exploration, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InputError(
+            f"exploration must be a positive number, a vector ({D},) or a covariance ({D}, {D}): {exc}"
+        ) from exc
     if e.ndim <= 1 and not np.all(e > 0):
         raise InputError("exploration standard deviations must be positive numbers")
     if e.ndim == 0:
@@ -282,12 +288,17 @@ def _evaluator(reward: Callable, batched: bool) -> Callable[[NDArray], NDArray]:
         raise InputError(f"reward must be a callable theta -> float, got {type(reward).__name__}")
 
     def evaluate(thetas: NDArray) -> NDArray:
-        if batched:
-            r = np.asarray(reward(thetas), dtype=float).reshape(-1)
-            if r.shape != (len(thetas),):
-                raise InputError(f"a batched reward must return shape ({len(thetas)},), got {r.shape}")
-        else:
-            r = np.array([float(reward(th)) for th in thetas])
+        try:
+            if batched:
+                r = np.asarray(reward(thetas), dtype=float).reshape(-1)
+            else:
+                r = np.array([float(reward(th)) for th in thetas])
+        except (TypeError, ValueError) as exc:
+            if isinstance(exc, InputError):
+                raise
+            raise InputError(f"the reward must return a number for every theta (batched: one per row): {exc}") from exc
+        if batched and r.shape != (len(thetas),):
+            raise InputError(f"a batched reward must return shape ({len(thetas)},), got {r.shape}")
         if not np.all(np.isfinite(r)):
             raise InputError("the reward returned NaN or infinity: it must be a finite number for every theta")
         return r
@@ -305,13 +316,16 @@ def _search(reward, theta0, n_iterations, n_rollouts, exploration, random_state,
             callback=None) -> PolicySearchResult:
     """The shared loop: evaluate the mean, sample, evaluate, update, record."""
     _check_counts(n_iterations=n_iterations, n_rollouts=n_rollouts)
-    theta = np.asarray(theta0, dtype=float).reshape(-1).copy()
+    try:
+        theta = np.asarray(theta0, dtype=float).reshape(-1).copy()
+    except (TypeError, ValueError) as exc:
+        raise InputError(f"theta0 must be a non-empty vector of finite numbers: {exc}") from exc
     if theta.size == 0 or not np.all(np.isfinite(theta)):
         raise InputError("theta0 must be a non-empty vector of finite numbers")
     D = theta.size
     cov = _exploration_cov(exploration, D)
     evaluate = _evaluator(reward, batched)
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     keep_cov = D <= 200
 
     curve, means, stds, covs = [], [theta.copy()], [np.sqrt(np.diag(cov))], [cov.copy()] if keep_cov else None

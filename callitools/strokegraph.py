@@ -16,7 +16,11 @@ agent by an explicit graph of the skeleton:
    branches where a stroke end is blunt or a stroke starts on another one.  A
    branch from a junction to a free end that is shorter than
    ``spur_factor`` x the local ink width (from the distance transform, section
-   4.1) is removed (:func:`prune_spurs`).
+   4.1) is removed (:func:`prune_spurs`).  Where a Kai stroke folds (the
+   top-right corner of 口), the ink bulges past the corner into a longer stub
+   that runs straight on from one branch: if that branch and the third one
+   make a turn a single stroke can make (step 6), the stub is the fold's
+   *shoulder* and is removed too (:func:`prune_shoulders`).
 3. **Junction merging.**  A crossing of two thick strokes thins into two
    three-way junctions joined by a short edge.  Junctions closer than
    ``merge_factor`` x the ink width are merged into one node
@@ -32,12 +36,15 @@ agent by an explicit graph of the skeleton:
    paired (:func:`ring_pairs`), so a bar of ㅕ does not run on into the ring.
 5. **Chains -> strokes.**  Edges linked by pairings form strokes; closed loops
    are opened at their sharpest top-left (``┌``) corner, a ring at its top
-   (:func:`chain_strokes`, :func:`open_loop`).
+   (:func:`chain_strokes`, :func:`open_loop`).  A round dot that thins to a
+   single pixel becomes a short stroke along the blob's major axis
+   (:func:`dot_chains`).
 6. **Corners.**  A CJK stroke may turn (a horizontal that folds down, a
    vertical that folds right, hooks), but a corner that opens to the lower
    right (the top-left corner of a box) is never drawn in one movement, one
    that opens to the upper left (the bottom-right corner) only as a hook, and
-   a ``└`` whose arms both meet other strokes is the corner of a closed box;
+   a ``└`` whose arms both meet other strokes is the corner of a closed box,
+   and a ``Λ`` (both arms running down, the top of 人) is always two strokes;
    chains are cut there (:func:`split_corners`, :func:`is_writable_turn`).
    This follows from the stroke grammar (writing goes left to right and top
    to bottom), not from any single character.
@@ -56,7 +63,7 @@ makes the result depend on a seed.  The skeleton graph sees the branching of
 the ink directly, every threshold is relative to the ink width (so one set of
 parameters works from 128 to 512 px), and it runs in tens of milliseconds.
 On strokebench dev at 256 px (150 CJK characters, medians of Make Me a Hanzi)
-it scores F1 0.96, exact stroke count 0.73, direction 0.99 and order tau 0.86,
+it scores F1 0.97, exact stroke count 0.79, direction 0.99 and order tau 0.90,
 against 0.85 / 0.33 / 0.93 / 0.48 for a plain skeleton-merge baseline (see
 ``benchmarks/bench_strokes.py``).  Known limits: two strokes that meet end to
 start in a straight line (了: 横撇 then 亅) become one; small boxes (口 at a
@@ -134,6 +141,9 @@ class GraphParams:
     min_stroke_factor : float
         Pieces shorter than this x the ink width are dropped, unless they are a
         whole connected component (a dot).
+    min_dot_factor : float
+        A piece that is a whole connected component is kept only if the
+        component is at least this thick (x ink width): thinner specks are noise.
     smooth_factor : float
         Moving-average window, x ink width.
     extend_ends : bool
@@ -156,6 +166,7 @@ class GraphParams:
     apex_up: float = 0.85
     arm_factor: float = 2.5
     min_stroke_factor: float = 1.0
+    min_dot_factor: float = 0.5
     smooth_factor: float = 0.5
     extend_ends: bool = True
 
@@ -963,6 +974,8 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
         alone = whole and sum(1 for q in pieces if comp[int(round(q[0, 1])), int(round(q[0, 0]))] == c) == 1
         if _length(xy) < gp.min_stroke_factor * width and not alone:
             continue
+        if alone and 2 * character.thickness[comp == c].max() < gp.min_dot_factor * width:
+            continue  # a speck, thinner than any stroke: noise
         sm = smooth_chain(xy, gp.smooth_factor * width)
         if gp.extend_ends:
             radius = 0.5 * width

@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .errors import InputError
+from .gmm import check_random_state
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,8 +38,11 @@ class Stroke:
     components: tuple[int, ...] = field(default=())
 
     def __post_init__(self) -> None:
-        pts = np.asarray(self.points, dtype=float)
-        wid = np.asarray(self.widths, dtype=float)
+        try:
+            pts = np.asarray(self.points, dtype=float)
+            wid = np.asarray(self.widths, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"Stroke.points (N, 2) and Stroke.widths (N,) must be numbers: {exc}") from exc
         if pts.ndim != 2 or pts.shape[1] != 2:
             raise InputError(f"Stroke.points must have shape (N, 2), got {pts.shape}")
         if wid.shape != (pts.shape[0],):
@@ -89,8 +93,17 @@ class Stroke:
     @classmethod
     def from_points(cls, points: ArrayLike, widths: ArrayLike | float = 0.0) -> Stroke:
         """A stroke from ``(N, 2)`` points and a width per point (or one width for all)."""
-        pts = np.asarray(points, dtype=float)
-        wid = np.broadcast_to(np.asarray(widths, dtype=float), (pts.shape[0],)).copy()
+        try:
+            pts = np.asarray(points, dtype=float)
+            wid = np.asarray(widths, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InputError(f"points (N, 2) and widths (N,) must be numbers: {exc}") from exc
+        if pts.ndim != 2 or pts.shape[1] != 2:
+            raise InputError(f"points must have shape (N, 2), got {pts.shape}")
+        try:
+            wid = np.broadcast_to(wid, (pts.shape[0],)).copy()
+        except ValueError as exc:
+            raise InputError(f"widths must be one number or shape ({pts.shape[0]},), got {wid.shape}") from exc
         return cls(pts, wid)
 
 
@@ -204,7 +217,7 @@ def retrieve_strokes(axes: Any, agent_strokes: Any, *, character: Any = None,
     ``random_state`` seeds one generator that is passed down, so the result is
     deterministic for a seed.
     """
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     strokes, infos = [], []
     for s in agent_strokes:
         stroke, info = retrieve_stroke(axes, s.path, character=character, params=params, random_state=rng)

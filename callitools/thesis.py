@@ -43,6 +43,7 @@ import numpy as np
 from .agent import AgentParams, run_agent
 from .axes import N_SIGMA, intersections, major_axes
 from .errors import InputError
+from .gmm import check_random_state
 from .image import CharacterImage
 from .strokes import RetrievalParams, Stroke, retrieve_strokes
 
@@ -134,7 +135,7 @@ def extract_thesis(character: CharacterImage, *, random_state: Any = 0, k_max: i
         raise InputError(f"strategy must be 'merge' or 'independent', got {strategy!r}")
     if int(max_points) < 10:
         raise InputError(f"max_points must be at least 10, got {max_points}")
-    rng = np.random.default_rng(random_state)
+    rng = check_random_state(random_state)
     times: dict[str, float] = {}
     t0 = time.perf_counter()
     points = character.points
@@ -214,8 +215,10 @@ def plot_mixture(points: np.ndarray, gmm: Any, *, ax: Any = None, image_shape: t
     from .axes import plot_axes, plot_ellipse, plot_intersections
 
     ax = plot_points(points, ax=ax, image_shape=image_shape)
-    for m, c in zip(gmm.means_, gmm.covariances_):
-        plot_ellipse(m, c, n_sigma=n_sigma, ax=ax, color="tab:orange", lw=1.0)
+    for k, (m, c) in enumerate(zip(gmm.means_, gmm.covariances_)):  # one colour per component, so K can be counted
+        plot_ellipse(m, c, n_sigma=n_sigma, ax=ax, color=f"C{(k + 1) % 10}", lw=1.0)
+    if not show_intersections:
+        ax.plot(gmm.means_[:, 0], gmm.means_[:, 1], ".", color="k", ms=3)
     if show_axes or show_intersections:
         axes = major_axes(gmm.means_, gmm.covariances_, n_sigma=n_sigma)
         plot_axes(axes, ax=ax, show_means=show_intersections, labels=labels)

@@ -23,6 +23,7 @@ from __future__ import annotations
 import atexit
 import base64
 import os
+import select
 import subprocess
 import sys
 import time
@@ -68,14 +69,21 @@ class MeshcatServer:
         atexit.register(self.close)
         urls: dict[str, str] = {}
         deadline = time.monotonic() + timeout
+        fd = self.proc.stdout.fileno()
+        buf = b""
         while len(urls) < 2:
-            line = self.proc.stdout.readline().decode("utf-8", "replace").strip()
-            if "=" in line:
-                key, value = line.split("=", 1)
-                urls[key] = value
-            if self.proc.poll() is not None or time.monotonic() > deadline:
+            ready, _, _ = select.select([fd], [], [], max(deadline - time.monotonic(), 0.0))
+            chunk = os.read(fd, 4096) if ready else b""
+            buf += chunk
+            *lines, buf = buf.split(b"\n")
+            for line in lines:
+                key, _, value = line.decode("utf-8", "replace").strip().partition("=")
+                if value:
+                    urls[key] = value
+            if len(urls) < 2 and (not chunk or time.monotonic() > deadline):
                 self.close()
-                raise CallitoolsError("the meshcat server did not start: check that meshcat is installed")
+                raise CallitoolsError("the meshcat server did not start within "
+                                      f"{timeout:.0f} s: check that meshcat (and pyzmq, tornado) are installed")
         self.zmq_url, self.web_url = urls["zmq_url"], urls["web_url"]
 
     @property
@@ -303,7 +311,12 @@ class Viewer:
         self.viz.display(np.asarray(q, dtype=float))
 
     def show(self, height: int = 420) -> Any:
-        """The scene in a notebook cell (an iframe on the loopback server; a static copy without one)."""
+        """The scene in a notebook cell (an iframe on the loopback server; a static copy without one).
+
+        The live iframe points to 127.0.0.1, so the browser must run on the
+        kernel's machine; for a remote kernel use ``Viewer(live=False)`` (after
+        :meth:`animate`), whose ``show()`` embeds the whole scene in the page.
+        """
         if self.server is None:
             from IPython.display import HTML
 

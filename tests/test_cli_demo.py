@@ -76,3 +76,41 @@ def test_blank_image_is_one_line(tmp_path, capsys):
     assert main(["draw", str(tmp_path / "blank.png")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("callitools: error:")
+
+
+@pytest.mark.parametrize("argv", [["extract"], ["draw", "x.png", "--seed", "abc"], ["bogus"],
+                                  ["demo", "--iterations"]])
+def test_usage_errors_are_one_line(argv, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(argv)
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("callitools: error:") and "--help" in err[0]
+
+
+def test_bad_output_names_fail_before_any_work(tmp_path, capsys):
+    img = _user_image(tmp_path / "mine.png")
+    (tmp_path / "taken.txt").write_text("mine")
+    for argv in (["extract", str(img), "--plot", str(tmp_path / "plot.txt")],
+                 ["draw", str(img), "--out", str(tmp_path / "drawn.txt")],
+                 ["figures", "--out", str(tmp_path / "taken.txt"), "--only", "fig2_2_bic"],
+                 ["demo", "--out", str(tmp_path / "d"), "--iterations", "-1"]):
+        assert main(argv) == 2, argv
+        captured = capsys.readouterr()
+        err = captured.err.strip().splitlines()
+        assert len(err) == 1 and err[0].startswith("callitools: error:"), argv
+        assert captured.out == "", argv  # refused before extracting anything
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mine.png", "taken.txt"]
+
+
+def test_an_unexpected_exception_is_one_line(monkeypatch, capsys):
+    import callitools.cli as cli
+
+    def boom(args):
+        raise RuntimeError("kaputt")
+
+    monkeypatch.delenv("CALLITOOLS_DEBUG", raising=False)
+    monkeypatch.setattr(cli, "_cmd_figures", boom)
+    assert cli.main(["figures"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "RuntimeError: kaputt" in err[0] and err[0].startswith("callitools: error:")

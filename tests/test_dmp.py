@@ -319,3 +319,16 @@ def test_timecourse_plot():
     x_ends = [line.get_xdata()[-1] for line in ax.lines]
     assert x_ends[2] == pytest.approx(2 * x_ends[1])
     plt.close(ax.figure)
+
+
+def test_wrong_types_are_input_errors():
+    t, Y = example_trajectory("sweep", n=100)
+    with pytest.raises(InputError, match="alpha"):
+        DMP(alpha="fast")
+    dmp = DMP(n_basis=5).fit(t, Y)
+    with pytest.raises(InputError, match="NaN"):
+        dmp.with_theta(np.full(dmp.theta.size, np.nan))
+    with pytest.raises(InputError, match="theta"):
+        dmp.rollout(theta=["a"] * dmp.theta.size)
+    with pytest.raises(InputError, match="goal"):
+        dmp.rollout(goal=["a", "b", "c"])

@@ -91,3 +91,10 @@ def test_cli_extract_bad_image_is_one_line_error(tmp_path, capsys):
     assert main(["extract", str(bad)]) == 2
     err = capsys.readouterr().err
     assert err.startswith("callitools: error:") and len(err.strip().splitlines()) == 1
+
+
+def test_bad_seed_is_an_input_error():
+    from callitools.samples import DEFAULT_SAMPLE, sample_path
+
+    with pytest.raises(InputError, match="random_state"):
+        extract_strokes(sample_path(DEFAULT_SAMPLE), random_state="a")

@@ -386,3 +386,17 @@ def test_chapter_2_figures():
     for make in FIGURES.values():
         fig = make()
         assert fig.axes
+
+
+@pytest.mark.parametrize("make", [
+    lambda X: GaussianMixture(2, reg_covar="a").fit(X),
+    lambda X: GaussianMixture(2, tol="0.1").fit(X),
+    lambda X: GaussianMixture(2, random_state="a").fit(X),
+    lambda X: GaussianMixture(2, random_state=0).fit(X).sample(-1),
+    lambda X: GaussianMixture(2, random_state=0).fit(X).sample(2, random_state="seed"),
+    lambda X: select_n_components(X, 3, random_state=-1),
+])
+def test_wrong_types_of_hyperparameters_are_input_errors(make):
+    X = np.random.default_rng(0).normal(size=(40, 2))
+    with pytest.raises(InputError):
+        make(X)

@@ -117,3 +117,9 @@ def test_plot_gmr_band_and_tube():
     tube_line, ellipses = plot_gmr_tube(mean, cov, ax=a2, every=4)
     assert len(ellipses) == 10
     plt.close(fig)
+
+
+def test_non_numeric_query_is_an_input_error():
+    gm = GaussianMixture(2, random_state=0).fit(np.random.default_rng(0).normal(size=(40, 2)))
+    with pytest.raises(InputError, match="x_in"):
+        gmr(gm, "abc", in_dims=[0])

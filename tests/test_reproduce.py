@@ -193,3 +193,9 @@ def test_chapter_4_and_5_figures():
         fig = make()
         assert fig.axes, name
         plt.close(fig)
+
+
+@pytest.mark.parametrize("kwargs", [{"seed": "a"}, {"iterations": None}, {"iterations": "2"}, {"iterations": 1.5}])
+def test_bad_seed_or_iterations_are_input_errors(character, kwargs):
+    with pytest.raises(InputError):
+        reproduce(character, strokes=_strokes(), **{"iterations": 1, **kwargs})

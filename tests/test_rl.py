@@ -213,3 +213,17 @@ def test_plots_draw():
     assert len(axes[0].lines) == 4
     assert len(axes[2].patches) == 4
     plt.close(fig)
+
+
+@pytest.mark.parametrize("kwargs", [
+    {"theta0": "ab"},
+    {"exploration": "wide"},
+    {"reward": lambda th: "good"},
+    {"random_state": "a"},
+])
+def test_wrong_types_are_input_errors(kwargs):
+    args = {"reward": lambda th: float(np.exp(-np.sum(th**2))), "theta0": np.ones(2), "n_iterations": 2,
+            "n_rollouts": 3, "exploration": 0.5, "random_state": 0}
+    args.update(kwargs)
+    with pytest.raises(InputError):
+        power(**args)

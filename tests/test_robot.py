@@ -209,9 +209,10 @@ def test_unreachable_names_stroke_and_suggests_paper(lwr):
 def test_bad_strokes_are_input_errors(lwr):
     with pytest.raises(InputError, match="no strokes"):
         robot_mod.plan_writing([], lwr)
-    bad = Stroke.from_points([[0, 0], [np.nan, 1]], 1.0)
-    with pytest.raises(InputError, match="stroke 0"):
-        robot_mod.plan_writing([bad], lwr)
+    with pytest.raises(InputError, match="stroke 1"):
+        robot_mod.plan_writing([synthetic_strokes()[0], np.zeros((5, 2))], lwr)
+    with pytest.raises(InputError, match="stroke 0 has .* negative widths"):
+        robot_mod.plan_writing([Stroke.from_points([[0, 0], [5, 5]], -1.0)], lwr)
 
 
 def test_single_point_stroke_is_a_dab(lwr):
@@ -244,3 +245,33 @@ def test_reachable_area_contains_the_default_paper(lwr):
     i = np.argmin(np.abs(xs - 0.6))
     j = np.argmin(np.abs(ys))
     assert ok[j, i] and not ok.all()
+
+
+def test_chapter5_robot_figures_draw():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from callitools.figures.ch5_robot import FIGURES
+
+    assert set(FIGURES) == {"fig5_robot_writing", "fig5_robot_reachable", "fig5_7_image_to_robot"}
+    for name, make in FIGURES.items():
+        fig = make()
+        assert fig.axes, name
+        plt.close(fig)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(-0.08, 0.08), st.floats(-0.08, 0.08), st.floats(-0.01, 0.04))
+def test_ik_reaches_points_around_the_paper(dx, dy, dz):
+    r = _LWR_CACHE.setdefault("lwr", robot_mod.load_robot())
+    target = np.array([0.6 + dx, dy, dz])
+    q, perr, aerr = robot_mod.solve_ik(r, target)
+    assert perr < 1e-4 and aerr < 1e-3
+    assert np.all(q >= r.model.lowerPositionLimit) and np.all(q <= r.model.upperPositionLimit)
+    T = robot_mod.dh_forward(q)
+    np.testing.assert_allclose(T[:3, 3] + robot_mod.BrushSpec().length * T[:3, 2], target, atol=1e-4)
+
+
+_LWR_CACHE: dict = {}

@@ -106,6 +106,20 @@ def test_an_isolated_dot_is_kept():
     assert np.all(np.abs(strokes[1].points - 128) <= 8)
 
 
+def test_specks_are_not_strokes():
+    img = page(((40, 46), (200, 46)))
+    img[100:102, 100:102] = 0
+    img[200:203, 60:64] = 0
+    assert len(extract_strokes(img)) == 1
+    # also when the specks survive binarization (built here without the loader's clean-up)
+    from callitools.image import CharacterImage, thickness_map, thin
+
+    ink = img < 128
+    ch = CharacterImage(gray=img / 255.0, ink=ink, skeleton=thin(ink), thickness=thickness_map(ink))
+    strokes, _ = extract_default(ch)
+    assert len(strokes) == 1
+
+
 def test_deterministic_and_random_state_ignored():
     ch = load_character(BOX)
     a, _ = extract_default(ch, random_state=0)

@@ -109,3 +109,13 @@ def test_plots_draw_and_save(bar, tmp_path):
     s, info = retrieve_stroke(axes, [(0, 1), (1, 1)], character=bar)
     assert plot_retrieval(info, s) is not None
     plt.close("all")
+
+
+def test_from_points_bad_inputs_are_input_errors():
+    with pytest.raises(InputError):
+        Stroke.from_points("abc", 1.0)
+    with pytest.raises(InputError, match="shape"):
+        Stroke.from_points([1.0, 2.0, 3.0], 1.0)
+    with pytest.raises(InputError, match="widths"):
+        Stroke.from_points([[0, 0], [1, 1], [2, 2]], [1.0, 2.0])
+    assert len(Stroke.from_points([[0, 0], [1, 1]], [2.0])) == 2  # one width for all

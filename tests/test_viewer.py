@@ -114,7 +114,7 @@ def test_html_shows_the_orange_arm_in_headless_chromium(html_file, tmp_path):
            "--enable-unsafe-swiftshader", "--no-first-run", "--disable-background-networking",
            "--disable-component-update", "--disable-sync", "--disable-quic", "--disable-extensions",
            f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={shot}", "--window-size=800,600",
-           "--virtual-time-budget=8000", html_file.as_uri()]
+           "--virtual-time-budget=3000", html_file.as_uri()]
     subprocess.run(cmd, capture_output=True, timeout=120)
     assert shot.exists(), "Chromium wrote no screenshot"
     rgb = np.asarray(Image.open(shot).convert("RGB")).astype(int)
@@ -170,3 +170,18 @@ def test_no_orphan_server_when_the_parent_is_killed(tmp_path):
     finally:
         if parent.poll() is None:
             parent.kill()
+
+
+def test_cli_animate(tmp_path, capsys):
+    from callitools.cli import main
+    from callitools.samples import DEFAULT_SAMPLE, sample_path
+
+    out = tmp_path / "yeong.html"
+    assert main(["animate", str(sample_path(DEFAULT_SAMPLE)), "--html", str(out)]) == 0
+    assert out.exists() and out.stat().st_size > 500_000
+    assert main(["animate", str(sample_path(DEFAULT_SAMPLE)), "--html", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith("callitools: error:") and "--force" in err
+    assert main(["animate", str(sample_path(DEFAULT_SAMPLE)), "--html", str(tmp_path / "b.html"),
+                 "--robot", "r2d2"]) == 2
+    assert "kuka_lwr4" in capsys.readouterr().err
