@@ -187,6 +187,8 @@ class Candidate:
 class AgentStep:
     """One recorded step of the agent.
 
+    Thesis section 3.4, Figs. 3.9-3.11.
+
     Attributes
     ----------
     stroke : int
@@ -236,6 +238,8 @@ class AgentStep:
 class AgentStroke:
     """A stroke found by the agent.
 
+    Thesis section 3.4: the components of one stroke, end point to end point.
+
     Attributes
     ----------
     path : tuple of (int, int)
@@ -257,7 +261,10 @@ class AgentStroke:
 
 @dataclass(frozen=True, eq=False)
 class AgentResult:
-    """Strokes (discovery order) and the full trace of the agent."""
+    """Strokes (discovery order) and the full trace of the agent.
+
+    Thesis section 3.4, Figs. 3.9-3.11.
+    """
 
     strokes: list[AgentStroke]
     trace: list[AgentStep] = field(default_factory=list)

@@ -205,6 +205,8 @@ def axis_from_segment(a: ArrayLike, b: ArrayLike, *, width: float = 1.0, index: 
                       n_sigma: float = N_SIGMA) -> MajorAxis:
     """The major axis of a Gaussian whose ``n_sigma`` axis is exactly the segment ``a-b``.
 
+    Thesis section 3.4 (Eq. 3.1, corrected: half-length ``n_sigma sqrt(lambda)``).
+
     For constructed examples (tests, notebooks): the covariance has standard
     deviation ``|b - a| / (2 n_sigma)`` along the segment and ``width / (2 n_sigma)``
     across it.
@@ -226,6 +228,8 @@ def axis_from_segment(a: ArrayLike, b: ArrayLike, *, width: float = 1.0, index: 
 # ---------------------------------------------------------------- slopes and Eq. 3.2
 def slope_intercept(p1: ArrayLike, p2: ArrayLike) -> tuple[float, float]:
     """Slope ``m`` and y-intercept ``b`` of the line through two points ("basic slope formula").
+
+    Thesis section 3.4, Eq. 3.2 (the "basic slope formula"); points of shape (2,).
 
     A vertical line has ``m = inf`` and ``b = nan``: slope-intercept form cannot
     hold it, which is why the package intersects parametric segments instead.
@@ -359,7 +363,10 @@ def intersections(axes: list[MajorAxis], tol: float = 0.0) -> dict[tuple[int, in
 
 
 def mahalanobis(points: ArrayLike, mean: ArrayLike, cov: ArrayLike) -> NDArray[np.float64]:
-    """Mahalanobis distance of ``points`` (n, 2) to a Gaussian: ``sqrt((x-mu)^T Sigma^-1 (x-mu))``, shape (n,)."""
+    """Mahalanobis distance of ``points`` (n, 2) to a Gaussian: ``sqrt((x-mu)^T Sigma^-1 (x-mu))``, shape (n,).
+
+    Thesis section 3.4, case 3: "an end point in the Gaussian" of the current component.
+    """
     x = np.atleast_2d(np.asarray(points, dtype=float)) - np.asarray(mean, dtype=float)
     c = _check_cov(cov)
     sol = np.linalg.solve(c + 1e-12 * np.eye(2), x.T).T

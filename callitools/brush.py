@@ -69,6 +69,8 @@ RENDER = RenderParams()
 class Brush:
     """A star-shaped brush footprint, scaled by ``r`` and turned along the motion.
 
+    Thesis chapter 5 (the brush "modeled as droplet").
+
     Subclasses define :meth:`outline_unit`, the closed boundary for ``r = 1`` in
     the brush frame (column 0 = u along the motion, column 1 = v to the left).
     """
@@ -160,7 +162,10 @@ class Droplet(Brush):
 
 @dataclass(frozen=True)
 class Round(Brush):
-    """A round footprint whose diameter is the stroke width (width = pressure)."""
+    """A round footprint whose diameter is the stroke width (width = pressure).
+
+    Thesis chapter 5 (an alternative to the droplet).
+    """
 
     rotation: float = 0.0
     name = "round"
@@ -172,7 +177,10 @@ class Round(Brush):
 
 @dataclass(frozen=True)
 class Ellipse(Brush):
-    """An ellipse, semi-axis ``aspect`` along the motion and 1 across (times ``r``)."""
+    """An ellipse, semi-axis ``aspect`` along the motion and 1 across (times ``r``).
+
+    Thesis chapter 5 (an alternative to the droplet).
+    """
 
     aspect: float = 2.0
     rotation: float = 0.0
@@ -212,7 +220,10 @@ def droplet_xy(t: ArrayLike, r: float = 1.0, *, shape: float = 1.0) -> tuple[NDA
 
 
 def get_brush(brush: str | Brush | None = "droplet") -> Brush:
-    """A brush instance from a name (``droplet``, ``round``, ``ellipse``) or an instance."""
+    """A brush instance from a name (``droplet``, ``round``, ``ellipse``) or an instance.
+
+    Thesis chapter 5.
+    """
     if brush is None:
         return Droplet()
     if isinstance(brush, Brush):
@@ -227,7 +238,10 @@ def get_brush(brush: str | Brush | None = "droplet") -> Brush:
 # --------------------------------------------------------------------------- stamping
 @dataclass(frozen=True, eq=False)
 class Stamps:
-    """Brush positions along one stroke: centres (M, 2) ``[x, y]``, sizes ``r`` (M,), headings (M,)."""
+    """Brush positions along one stroke: centres (M, 2) ``[x, y]``, sizes ``r`` (M,), headings (M,).
+
+    Thesis chapter 5 and section 4.1 (circles along the sub-sampled trajectory).
+    """
 
     centers: NDArray[np.float64]
     r: NDArray[np.float64]
@@ -243,6 +257,8 @@ def _check(points: NDArray[np.float64], widths: NDArray[np.float64]) -> None:
 
 def stamps(points: ArrayLike, widths: ArrayLike, brush: Brush, params: RenderParams = RENDER) -> Stamps:
     """Resample a stroke by arc length into brush stamps.
+
+    Thesis chapter 5; ``points`` shape (N, 2) ``[x, y]``, ``widths`` shape (N,).
 
     The spacing is ``spacing_fraction * r`` (clipped), so the union of stamps
     has no visible scallops. The heading is the direction of motion (the
@@ -278,7 +294,10 @@ def stamps(points: ArrayLike, widths: ArrayLike, brush: Brush, params: RenderPar
 
 @dataclass(frozen=True, eq=False)
 class Layer:
-    """Ink coverage of one stroke in its bounding window ``[r0:r1, c0:c1]`` of the image."""
+    """Ink coverage of one stroke in its bounding window ``[r0:r1, c0:c1]`` of the image.
+
+    Thesis chapter 5: the drawing of one stroke.
+    """
 
     r0: int
     r1: int
@@ -302,6 +321,8 @@ def _offsets(k: int) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
 def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *, brush: Brush,
                  antialias: bool = True, params: RenderParams = RENDER) -> Layer | None:
     """Coverage (0..1, 1 = ink) of one stroke, in its bounding window; None if it leaves no ink.
+
+    Thesis chapter 5; ``points`` shape (N, 2) ``[x, y]``, ``widths`` shape (N,).
 
     Vectorized: for each distinct stamp size, the pixel offsets of all stamps of
     that size are evaluated at once. A pixel at distance ``d`` and angle ``phi``
@@ -373,7 +394,10 @@ def _as_arrays(stroke: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
 
 def coverage(strokes: Any, shape: tuple[int, int], *, brush: str | Brush = "droplet",
              antialias: bool = True) -> NDArray[np.float64]:
-    """Ink coverage of the drawn strokes, shape ``shape``, values in [0, 1] (1 = ink)."""
+    """Ink coverage of the drawn strokes, shape ``shape``, values in [0, 1] (1 = ink).
+
+    Thesis chapter 5 (the drawing in simulation).
+    """
     b = get_brush(brush)
     shape = _check_shape(shape)
     out = np.zeros(shape)
@@ -397,7 +421,10 @@ def _check_shape(shape: Any) -> tuple[int, int]:
 
 
 def to_image(cov: NDArray[np.float64]) -> NDArray[np.uint8]:
-    """Coverage (1 = ink) to a uint8 image with 0 = ink, 255 = paper."""
+    """Coverage (1 = ink) to a uint8 image with 0 = ink, 255 = paper.
+
+    Thesis chapter 5; ``cov`` shape (H, W) -> uint8 (H, W).
+    """
     return np.rint(255.0 * (1.0 - np.clip(cov, 0.0, 1.0))).astype(np.uint8)
 
 

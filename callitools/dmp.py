@@ -229,12 +229,18 @@ def _as_point(p: ArrayLike | None, d: int, name: str, default: NDArray[np.float6
 
 # ----------------------------------------------------------------------------- the phase and the basis
 def phase(s: ArrayLike, params: DMPParams = DMPParams()) -> NDArray[np.float64]:
-    """Canonical system in closed form, ``z(s) = exp(-alpha_z s)`` with ``s = (t - t0) / T``."""
+    """Canonical system in closed form, ``z(s) = exp(-alpha_z s)`` with ``s = (t - t0) / T``.
+
+    Thesis section 2.5, the canonical system ``dz/dt = -tau alpha_z z``; ``s`` shape (n,) -> (n,).
+    """
     return np.exp(-params.alpha_z * np.asarray(s, dtype=float))
 
 
 def centers_widths(params: DMPParams = DMPParams()) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Centres ``c_n`` (evenly spaced in time, so in the phase ``exp(-alpha_z n/(N-1))``) and widths ``h_n``."""
+    """Centres ``c_n`` (evenly spaced in time, so in the phase ``exp(-alpha_z n/(N-1))``) and widths ``h_n``.
+
+    Thesis section 2.5, the basis functions ``psi_n``; both of shape (n_basis,).
+    """
     N = params.n_basis
     if N == 1:
         return np.array([math.sqrt(params.z_end)]), np.array([params.width_factor])
@@ -675,6 +681,8 @@ def lwr_weights(z: ArrayLike, psi: ArrayLike, f_ref: ArrayLike) -> NDArray[np.fl
 
 def lstsq_weights(z: ArrayLike, psi: ArrayLike, f_ref: ArrayLike, ridge: float = 1e-10) -> NDArray[np.float64]:
     """Global least squares ``min ||Phi theta - f_ref||^2`` with ``Phi_tn = psi_n(z_t) z_t``.
+
+    Thesis section 2.5 (an alternative to its locally weighted regression); shapes as in :func:`lwr_weights`.
 
     Solved by the normal equations ``(Phi^T Phi + lambda I) theta = Phi^T f_ref``
     with a tiny ridge ``lambda = ridge * mean(diag(Phi^T Phi))`` that keeps the

@@ -27,7 +27,10 @@ METHODS = ("default", "thesis")
 
 @dataclass(frozen=True, eq=False)
 class Extraction:
-    """Strokes in writing order and the intermediate results that produced them."""
+    """Strokes in writing order and the intermediate results that produced them.
+
+    Thesis chapter 3 (sections 3.1-3.5); ``strokes`` is a list of :class:`Stroke`.
+    """
 
     strokes: list[Stroke]
     character: CharacterImage

@@ -43,6 +43,8 @@ def check_data(X: ArrayLike, *, n_components: int | None = None, n_features: int
                name: str = "X") -> NDArray[np.float64]:
     """Return ``X`` as a finite float array of shape (n_samples, n_features), or raise.
 
+    Thesis section 2.1: the data points ``y_i`` of Eq. 2.4.
+
     Raises
     ------
     InputError
@@ -87,6 +89,8 @@ def check_data(X: ArrayLike, *, n_components: int | None = None, n_features: int
 def check_random_state(random_state: Any, name: str = "random_state") -> np.random.Generator:
     """``np.random.default_rng(random_state)``, or an :class:`InputError` that says what a seed may be.
 
+    Used by every random step (EM starts, exploration, retrieval samples).
+
     Accepts None, a non-negative int (or sequence of them), a ``SeedSequence``/``BitGenerator`` or a
     ``Generator`` (which is returned as is).
     """
@@ -115,6 +119,8 @@ def _check_n_components(n_components: Any, name: str = "n_components") -> int:
 
 def check_params(weights: ArrayLike, means: ArrayLike, covariances: ArrayLike) -> Params:
     """Validate mixture parameters ``(weights (K,), means (K, d), covariances (K, d, d))``.
+
+    Thesis Eq. 2.1: ``pi_k``, ``mu_k``, ``Sigma_k`` of the mixture.
 
     Weights are renormalized to sum to one. Raises :class:`InputError` on wrong shapes,
     non-finite values, negative weights or covariances that are not symmetric positive definite.
@@ -284,6 +290,8 @@ def m_step(X: NDArray[np.float64], resp: NDArray[np.float64], reg_covar: float =
 def kmeans_plusplus(X: NDArray[np.float64], n_clusters: int, rng: np.random.Generator) -> NDArray[np.intp]:
     """k-means++ seeding (Arthur and Vassilvitskii 2007): indices of ``n_clusters`` rows of ``X``.
 
+    Thesis section 2.2 (initializing EM; the thesis does not say how).
+
     The first centre is a uniformly random point, each next one a point drawn with
     probability proportional to its squared distance to the nearest centre so far.
     """
@@ -301,6 +309,8 @@ def kmeans_plusplus(X: NDArray[np.float64], n_clusters: int, rng: np.random.Gene
 def kmeans_init(X: NDArray[np.float64], n_components: int, rng: np.random.Generator, *, n_lloyd: int = 10,
                 reg_covar: float = 1e-6) -> Params:
     """Initial parameters: k-means++ seeds, ``n_lloyd`` Lloyd iterations, then one M-step on the labels.
+
+    Thesis section 2.2 (initializing EM; the thesis does not say how).
 
     Like scikit-learn's ``init_params="kmeans"`` (hard responsibilities from k-means), but
     with a short k-means of our own (EM does the fine work).
@@ -325,7 +335,10 @@ def kmeans_init(X: NDArray[np.float64], n_components: int, rng: np.random.Genera
 
 def random_init(X: NDArray[np.float64], n_components: int, rng: np.random.Generator, *,
                 reg_covar: float = 1e-6) -> Params:
-    """Initial parameters from uniformly random responsibilities (scikit-learn's ``"random"``)."""
+    """Initial parameters from uniformly random responsibilities (scikit-learn's ``"random"``).
+
+    Thesis section 2.2: a random start for EM, shapes (K,), (K, d), (K, d, d).
+    """
     resp = rng.uniform(size=(X.shape[0], n_components))
     resp /= resp.sum(axis=1, keepdims=True)
     return m_step(X, resp, reg_covar)
@@ -622,6 +635,8 @@ class GaussianMixture:
 def merge_components(weights: ArrayLike, means: ArrayLike, covariances: ArrayLike, i: int, j: int) -> Params:
     """Replace components ``i`` and ``j`` by their moment-matched merge (K -> K-1 components).
 
+    Thesis section 3.3 ("merges one component into another", Figs. 3.4-3.6).
+
     The merged component keeps the mass, mean and covariance of the pair:
     ``pi = pi_i + pi_j``, ``mu = (pi_i mu_i + pi_j mu_j) / pi``,
     ``Sigma = (pi_i (Sigma_i + (mu_i-mu)(mu_i-mu)^T) + pi_j (Sigma_j + (mu_j-mu)(mu_j-mu)^T)) / pi``.
@@ -644,6 +659,8 @@ def merge_components(weights: ArrayLike, means: ArrayLike, covariances: ArrayLik
 
 def merge_costs(weights: ArrayLike, means: ArrayLike, covariances: ArrayLike) -> NDArray[np.float64]:
     """Cost of merging every pair of components, shape (K, K) (``inf`` on the diagonal).
+
+    Thesis section 3.3: which pair to merge (the thesis does not say).
 
     Runnalls' bound on the Kullback-Leibler discrimination between the mixture before and
     after the moment-matched merge (Runnalls 2007, IEEE Trans. AES 43(3)):

@@ -35,7 +35,10 @@ from .gmm import Params, check_params, e_step
 
 
 def mixture_params(gmm: Any) -> Params:
-    """``(weights (K,), means (K, d), covariances (K, d, d))`` of a fitted mixture or a tuple of them."""
+    """``(weights (K,), means (K, d), covariances (K, d, d))`` of a fitted mixture or a tuple of them.
+
+    Thesis Eq. 2.13: the parameters that GMR splits into input and output blocks.
+    """
     if hasattr(gmm, "weights_") and hasattr(gmm, "means_") and hasattr(gmm, "covariances_"):
         return check_params(gmm.weights_, gmm.means_, gmm.covariances_)
     if isinstance(gmm, (tuple, list)) and len(gmm) == 3:

@@ -273,7 +273,10 @@ def _learnable(stroke: Stroke, params: LearnParams) -> bool:
 
 
 def encode_strokes(strokes: list[Stroke], params: LearnParams = LEARN) -> tuple[list[StrokeDMP | None], list[int]]:
-    """A :class:`StrokeDMP` per learnable stroke (None for the skipped ones) and the skipped indices."""
+    """A :class:`StrokeDMP` per learnable stroke (None for the skipped ones) and the skipped indices.
+
+    Thesis chapter 4 and section 2.5: one DMP per stroke.
+    """
     out: list[StrokeDMP | None] = []
     skipped: list[int] = []
     for k, s in enumerate(strokes):
@@ -576,7 +579,10 @@ def _learn_stroke(pol: StrokeDMP, theta: NDArray[np.float64], k: int, canvas: _C
 
 # --------------------------------------------------------------------------- plots
 def snapshot_iterations(n_iterations: int, wanted: tuple[int, ...] = (0, 3, 7)) -> list[int]:
-    """The iterations of Figs. 5.2-5.4 (before, after 3, after 7) that a run of ``n_iterations`` has."""
+    """The iterations of Figs. 5.2-5.4 (before, after 3, after 7) that a run of ``n_iterations`` has.
+
+    Thesis chapter 5, Figs. 5.2-5.4.
+    """
     out = sorted({min(k, n_iterations) for k in wanted})
     return out
 

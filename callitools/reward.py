@@ -30,6 +30,8 @@ from .errors import InputError
 class RewardParams:
     """Constants of the rewards.
 
+    Thesis chapter 4 (the reward of Eq. 4.1).
+
     Attributes
     ----------
     ink_threshold : float
@@ -44,7 +46,10 @@ REWARD = RewardParams()
 
 
 def ink_intensity(image: ArrayLike) -> NDArray[np.float64]:
-    """Ink amount per pixel in [0, 1] (1 = ink) from uint8 (0 = ink), float (0 = ink) or bool (True = ink)."""
+    """Ink amount per pixel in [0, 1] (1 = ink) from uint8 (0 = ink), float (0 = ink) or bool (True = ink).
+
+    Thesis chapter 4: what the correlation reward compares; shape (H, W) -> (H, W).
+    """
     arr = np.asarray(image)
     if arr.ndim != 2:
         raise InputError(f"expected a 2-D image, got shape {arr.shape}")
@@ -67,6 +72,8 @@ def _pair(a: ArrayLike, b: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.f
 
 def correlation_from_sums(n: float, sa: float, sb: float, saa: float, sbb: float, sab: float) -> float:
     """Pearson correlation from the sums ``n, sum a, sum b, sum a^2, sum b^2, sum ab``.
+
+    Thesis chapter 4: the correlation reward of Eq. 4.1, updated incrementally.
 
     A zero variance gives 1.0 when both images are constant and equal, else 0.0.
     """
@@ -114,7 +121,10 @@ def iou(a: ArrayLike, b: ArrayLike, *, threshold: float = REWARD.ink_threshold) 
 
 
 def ssim(a: ArrayLike, b: ArrayLike) -> float:
-    """Mean structural similarity (scikit-image, Gaussian window, sigma 1.5) of the ink intensities."""
+    """Mean structural similarity (scikit-image, Gaussian window, sigma 1.5) of the ink intensities.
+
+    Not in the thesis (an extra reward to compare with the correlation of Eq. 4.1); images (H, W).
+    """
     from skimage.metrics import structural_similarity
 
     x, y = _pair(a, b)
@@ -128,14 +138,20 @@ REWARDS = {"correlation": correlation, "iou": iou, "ssim": ssim}
 
 
 def get_reward(name: str) -> Any:
-    """The reward function called ``name`` (``correlation``, ``iou`` or ``ssim``)."""
+    """The reward function called ``name`` (``correlation``, ``iou`` or ``ssim``).
+
+    Thesis chapter 4 (Eq. 4.1 uses the correlation).
+    """
     if name not in REWARDS:
         raise InputError(f"unknown reward {name!r}: choose one of {', '.join(REWARDS)}")
     return REWARDS[name]
 
 
 def scores(drawn: ArrayLike, original: ArrayLike, *, with_ssim: bool = False) -> dict[str, float]:
-    """``{"correlation": ..., "iou": ...}`` (and ``"ssim"``) of a drawing against the original."""
+    """``{"correlation": ..., "iou": ...}`` (and ``"ssim"``) of a drawing against the original.
+
+    Thesis chapter 4 and Figs. 5.2-5.5; images of shape (H, W).
+    """
     out = {"correlation": correlation(drawn, original), "iou": iou(drawn, original)}
     if with_ssim:
         out["ssim"] = ssim(drawn, original)

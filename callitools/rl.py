@@ -103,6 +103,8 @@ class PowerParams:
 class PIBBParams:
     """Defaults of :func:`pibb` (Stulp & Sigaud 2012).
 
+    Compared with the thesis's PoWER (section 2.6, Eqs. 2.16-2.17).
+
     Attributes
     ----------
     h : float
@@ -459,6 +461,8 @@ def pibb(
     callback: Callable[[int, NDArray, float], None] | None = None,
 ) -> PolicySearchResult:
     """PI^BB (Stulp & Sigaud 2012): the alternative to :func:`power` on the same interface.
+
+    Compared with the thesis's PoWER (section 2.6, Eqs. 2.16-2.17); ``theta0`` shape (D,).
 
     Weights are the exponentiated, normalized costs of the *current* rollouts
     (``reward_weights(r, "exp", h)``), the new mean is their weighted average and

@@ -214,6 +214,8 @@ def retrieve_strokes(axes: Any, agent_strokes: Any, *, character: Any = None,
                      ) -> tuple[list[Stroke], list[dict[str, Any]]]:
     """:func:`retrieve_stroke` for every stroke the agent found, in its order.
 
+    Thesis section 3.5 (Figs. 3.12, 3.13); GMR as in Eqs. 2.12-2.15.
+
     ``random_state`` seeds one generator that is passed down, so the result is
     deterministic for a seed.
     """

@@ -57,12 +57,17 @@ PARAMS = ("k_max", "max_points", "reg_covar", "n_sigma", "strategy", "agent", "r
 
 
 def default_k_max(n_points: int) -> int:
-    """The starting number of components when none is given: ``clip(n_points // 15, 4, 40)``."""
+    """The starting number of components when none is given: ``clip(n_points // 15, 4, 40)``.
+
+    Thesis section 3.3: the "fixed high number" of components the BIC sweep starts from.
+    """
     return int(np.clip(n_points // 15, 4, 40))
 
 
 def ink_min_std(character: CharacterImage, n_sigma: float = 2.0) -> float:
     """The spread floor of the agent's Gaussian test from the ink: median ink radius on the skeleton / ``n_sigma``.
+
+    Thesis section 3.4, case 3 (the Gaussian test of the agent).
 
     With it, an end point within about one ink radius of a component's axis
     counts as "in the Gaussian" (see :class:`callitools.agent.AgentParams`).

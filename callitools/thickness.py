@@ -119,6 +119,8 @@ def widths_along(points: ArrayLike, thickness: ArrayLike, *,
                  params: ThicknessParams = THICKNESS) -> NDArray[np.float64]:
     """Full ink width (2 x radius) at every trajectory point, interpolated between the circles.
 
+    Thesis section 4.1; ``points`` shape (N, 2) ``[x, y]``, ``thickness`` shape (H, W).
+
     Returns
     -------
     ndarray, shape (N,)
