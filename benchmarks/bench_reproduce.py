@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -35,7 +36,7 @@ from callitools.reward import iou
 from callitools.samples import SAMPLES, load_sample, sample_path
 from callitools.thickness import with_thickness
 
-STROKEBENCH = Path("/work/shared/strokebench")
+STROKEBENCH = Path(os.environ.get("STROKEBENCH", Path(__file__).resolve().parents[2] / "shared" / "strokebench"))
 
 
 def best_of(fn, *args, repeat: int = 7, **kwargs) -> float:

@@ -490,11 +490,16 @@ def plot_agent_step(axes: list[MajorAxis], step: AgentStep, *, points: NDArray[n
     case = "" if step.case is None else f" case {step.case}"
     ax.set_title(f"stroke {step.stroke + 1}, pass {step.search_pass}: {step.action}{case}", fontsize=9)
     image_axes(ax, image_shape)
+    if image_shape is None:  # constructed axes: widen the limits, not shrink the box, so a vertical case stays readable
+        ax.set_aspect("equal", adjustable="datalim")
     return ax
 
 
 def describe_step(step: AgentStep) -> str:
-    """A few lines about one step: what happened, and every candidate with its numbers."""
+    """A few lines about one step: what happened, and every candidate with its numbers.
+
+    Thesis section 3.4 (the cases of the end-point search).
+    """
     x, y = step.point
     case = "" if step.case is None else f" (case {step.case})"
     lines = [f"stroke {step.stroke + 1}, pass {step.search_pass}: {step.action}{case} -> axis {step.axis} "
@@ -507,7 +512,10 @@ def describe_step(step: AgentStep) -> str:
 
 
 def trace_summary(trace: list[AgentStep]) -> dict[str, int]:
-    """How often each action and case occurred, e.g. ``{"jump case 1": 4, "end case 3": 2, ...}``."""
+    """How often each action and case occurred, e.g. ``{"jump case 1": 4, "end case 3": 2, ...}``.
+
+    Thesis section 3.4 (cases 1-3).
+    """
     out: dict[str, int] = {}
     for s in trace:
         key = s.action if s.case is None else f"{s.action} case {s.case}"
@@ -542,7 +550,10 @@ def constructed_cases() -> dict[str, list[MajorAxis]]:
 
 def plot_agent_strokes(axes: list[MajorAxis], result: AgentResult, *, points: NDArray[np.float64] | None = None,
                        image_shape: tuple[int, int] | None = None, ax=None):
-    """The axes coloured by the stroke the agent put them in, numbered in discovery order; returns the axes."""
+    """The axes coloured by the stroke the agent put them in, numbered in discovery order; returns the axes.
+
+    Thesis section 3.4 (the strokes found; Fig. 3.13 after retrieval).
+    """
     import matplotlib
 
     from ._plot import get_ax, image_axes

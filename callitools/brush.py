@@ -400,6 +400,10 @@ def coverage(strokes: Any, shape: tuple[int, int], *, brush: str | Brush = "drop
     """
     b = get_brush(brush)
     shape = _check_shape(shape)
+    if isinstance(strokes, Stroke):
+        strokes = [strokes]  # one stroke is a drawing too
+    if strokes is None or isinstance(strokes, (str, bytes)) or not hasattr(strokes, "__iter__"):
+        raise InputError(f"strokes must be a list of Stroke (or of (N, 3) arrays), got {type(strokes).__name__}")
     out = np.zeros(shape)
     for s in strokes:
         pts, wid = _as_arrays(s)
@@ -417,6 +421,12 @@ def _check_shape(shape: Any) -> tuple[int, int]:
         raise InputError(f"shape must be (height, width), got {shape!r}") from exc
     if h <= 0 or w <= 0:
         raise InputError(f"shape must be positive (height, width), got {shape!r}")
+    from .image import ImageParams
+
+    limit = ImageParams().max_pixels
+    if h * w > limit:
+        raise InputError(f"shape {h} x {w} is larger than the {limit / 1e6:.1f} Mpx callitools draws: "
+                         "render at the size of the character image (a few hundred pixels a side)")
     return h, w
 
 

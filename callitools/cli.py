@@ -140,6 +140,8 @@ def _cmd_learn(args: argparse.Namespace) -> int:
     from pathlib import Path
 
     out = args.out or str(Path(args.image).with_name(Path(args.image).stem + "-learned"))
+    if Path(args.image).is_dir():
+        raise ValueError(f"{args.image} is a folder, not an image file: pass the path of a PNG or JPEG")
     if not Path(args.image).is_file():
         raise ValueError(f"no such image file: {args.image} (check the path and the current folder)")
     return _reproduce_and_report(args.image, out, args, f"learn on {args.image}")

@@ -704,6 +704,8 @@ def example_trajectory(kind: str = "sweep", n: int = 300, duration: float = 1.0
                        ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Small demonstrations for notebooks and tests, in pixels (x right, y down).
 
+    For thesis section 2.5; returns ``t`` shape (n,) and ``Y`` shape (n, d).
+
     Parameters
     ----------
     kind : {"sweep", "circle", "box"}
@@ -744,7 +746,10 @@ def example_trajectory(kind: str = "sweep", n: int = 300, duration: float = 1.0
 
 # ----------------------------------------------------------------------------- plots
 def plot_canonical_system(dmp: DMP | DMPParams | None = None, ax: Any = None, n: int = 300) -> Any:
-    """Phase ``z`` over normalized time and the basis functions ``psi_n`` (dashed): returns the axes."""
+    """Phase ``z`` over normalized time and the basis functions ``psi_n`` (dashed): returns the axes.
+
+    Thesis section 2.5 (the canonical system and the basis functions).
+    """
     from ._plot import get_ax
 
     params = dmp.params if isinstance(dmp, DMP) else (dmp or DMPParams())
@@ -763,7 +768,10 @@ def plot_canonical_system(dmp: DMP | DMPParams | None = None, ax: Any = None, n:
 
 def plot_basis_functions(dmp: DMP | DMPParams | None = None, ax: Any = None, n: int = 400,
                          weighted: bool = False, dim: int = 0) -> Any:
-    """Basis functions over the phase ``z`` (or ``psi_n theta_n z`` of dimension ``dim`` if ``weighted``)."""
+    """Basis functions over the phase ``z`` (or ``psi_n theta_n z`` of dimension ``dim`` if ``weighted``).
+
+    Thesis section 2.5 (the forcing term ``f(z)``).
+    """
     from ._plot import get_ax
 
     params = dmp.params if isinstance(dmp, DMP) else (dmp or DMPParams())
@@ -789,6 +797,8 @@ def plot_basis_functions(dmp: DMP | DMPParams | None = None, ax: Any = None, n: 
 def plot_rollout(dmp: DMP, Y: ArrayLike | None = None, ax: Any = None, dims: tuple[int, int] = (0, 1),
                  invert_y: bool = True, label: str = "rollout", demo: bool | None = None, **rollout_kw: Any) -> Any:
     """Demonstration (grey) and a rollout (``Y`` or ``dmp.rollout(**rollout_kw)``) in the plane ``dims``.
+
+    Thesis section 2.5 (spatial generalization); ``Y`` shape (n, d).
 
     With one-dimensional data the dimension is plotted over time instead.
     ``invert_y`` draws image coordinates (y down), as for strokes.  ``demo``:
@@ -824,6 +834,8 @@ def plot_rollout(dmp: DMP, Y: ArrayLike | None = None, ax: Any = None, dims: tup
 
 def plot_timecourse(dmp: DMP, factors: ArrayLike = (1.0, 2.0), dim: int = 0, ax: Any = None) -> Any:
     """Temporal scaling: dimension ``dim`` over real time for durations ``factor * T``.
+
+    Thesis section 2.5 (temporal generalization, ``tau = 1/T``).
 
     The same path executed more slowly: the curves are stretched copies of each other.
     """

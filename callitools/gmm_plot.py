@@ -22,7 +22,10 @@ from ._plot import get_ax
 
 
 def component_colors(n_components: int, cmap: str | None = None) -> NDArray[np.float64]:
-    """One RGBA colour per component, shape (K, 4) (``tab10`` up to 10 components, else ``tab20``/``hsv``)."""
+    """One RGBA colour per component, shape (K, 4) (``tab10`` up to 10 components, else ``tab20``/``hsv``).
+
+    For the figures of thesis sections 2.2-2.4.
+    """
     import matplotlib
 
     if cmap is None:
@@ -56,6 +59,8 @@ def plot_ellipses(gmm: Any, ax: Any = None, *, n_std: float = 2.0, colors: Array
                   dims: Sequence[int] = (0, 1), show_means: bool = True, alpha: float = 0.25,
                   linewidth: float = 1.5) -> list[Any]:
     """Draw the ``n_std``-sigma ellipse of every component (of two of its dimensions).
+
+    Thesis section 2.1 (Eq. 2.1); for Figs. 3.4-3.6 and the GMR plots of section 2.4.
 
     Parameters
     ----------
@@ -112,6 +117,8 @@ def plot_em_step(X: ArrayLike, step: Any, ax: Any = None, *, n_std: float = 2.0,
                  title: bool = True) -> Any:
     """One EM iteration: points coloured by responsibility and the component ellipses.
 
+    Thesis section 2.2: the responsibilities of Eq. 2.7 and the parameters of Eqs. 2.8-2.10.
+
     ``step`` is an :class:`callitools.gmm.EMStep` (from ``fit(X, record=True)``) or a fitted mixture.
     Returns the Axes.
     """
@@ -136,6 +143,8 @@ def plot_em_step(X: ArrayLike, step: Any, ax: Any = None, *, n_std: float = 2.0,
 
 def plot_log_likelihood(values: ArrayLike | Any, ax: Any = None, *, current: int | None = None) -> list[Any]:
     """The mean log-likelihood per sample over EM iterations (never decreasing).
+
+    Thesis section 2.2: Eq. 2.4 over the EM iterations.
 
     ``values`` is a sequence of numbers, or a fitted mixture with ``history_`` (or ``lower_bounds_``).
     ``current`` marks one iteration (the slider position). Returns the drawn lines.
@@ -186,6 +195,8 @@ def plot_gmr(x: ArrayLike, mean: ArrayLike, cov: ArrayLike, ax: Any = None, *, d
              color: Any = None, label: str | None = None) -> tuple[Any, Any]:
     """GMR mean of output ``dim`` over a 1-D input with its ``+- n_std`` standard-deviation band.
 
+    Thesis section 2.4, Eqs. 2.14-2.15; ``x`` shape (n,), ``mean`` (n, d_out), ``cov`` (n, d_out, d_out).
+
     ``x`` shape (n,) or (n, 1), ``mean`` (n, d_out), ``cov`` (n, d_out, d_out) as returned by
     :func:`callitools.gmr.gmr`. Returns ``(line, band)``.
     """
@@ -202,6 +213,8 @@ def plot_gmr(x: ArrayLike, mean: ArrayLike, cov: ArrayLike, ax: Any = None, *, d
 def plot_gmr_tube(mean: ArrayLike, cov: ArrayLike, ax: Any = None, *, n_std: float = 2.0, every: int = 1,
                   color: Any = "C0", alpha: float = 0.08, dims: Sequence[int] = (0, 1)) -> tuple[Any, list[Any]]:
     """A 2-D GMR trajectory (``mean`` (n, >=2)) with the ``n_std``-sigma ellipse of every ``every``-th point.
+
+    Thesis section 2.4 (Eqs. 2.14-2.15) and Fig. 3.12 (b).
 
     The ellipses overlap into a tube: the confidence band of the trajectory in the plane.
     Returns ``(line, ellipses)``.

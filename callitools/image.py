@@ -59,6 +59,8 @@ InkPolarity = Literal["auto", "dark", "light"]
 class ImageParams:
     """Limits and cleaning thresholds of the image stage.
 
+    Thesis section 3.1 and Algorithm 1 (the thesis gives no numbers).
+
     Attributes
     ----------
     max_pixels : int
@@ -358,6 +360,8 @@ def _array_to_gray(arr: NDArray[Any], name: str = "the array",
 def to_gray(source: Any, params: ImageParams = DEFAULT_PARAMS) -> NDArray[np.float64]:
     """Read ``source`` as gray levels in [0, 1] (0 = black), shape (H, W).
 
+    Thesis Algorithm 1, input (the character image).
+
     Parameters
     ----------
     source : str, pathlib.Path, PIL.Image.Image or array_like
@@ -398,6 +402,8 @@ def to_gray(source: Any, params: ImageParams = DEFAULT_PARAMS) -> NDArray[np.flo
 
 def ink_polarity(gray: ArrayLike, params: ImageParams = DEFAULT_PARAMS) -> Literal["dark", "light"]:
     """Whether the ink is darker (``"dark"``) or lighter (``"light"``) than the paper.
+
+    Thesis Algorithm 1 (which pixels are "below the threshold").
 
     The paper is the colour of the page's border (a frame ``params.border_px``
     wide): a border mostly darker than Otsu's threshold means white ink on a dark
@@ -458,7 +464,10 @@ def _component_sizes(mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray
 
 def speck_size(mask: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS,
                sizes: NDArray[np.intp] | None = None) -> int:
-    """Largest ink component (px) that :func:`clean` removes as a speck (:class:`ImageParams`)."""
+    """Largest ink component (px) that :func:`clean` removes as a speck (:class:`ImageParams`).
+
+    Runs before the thinning of thesis section 3.1 (not in the thesis itself).
+    """
     if sizes is None:
         sizes = _component_sizes(mask)[1]
     largest = int(sizes[1:].max(initial=0))
@@ -467,13 +476,19 @@ def speck_size(mask: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS,
 
 
 def hole_size(mask: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS) -> int:
-    """Largest hole in the ink (px) that :func:`clean` fills as a pinhole (:class:`ImageParams`)."""
+    """Largest hole in the ink (px) that :func:`clean` fills as a pinhole (:class:`ImageParams`).
+
+    Runs before the thinning of thesis section 3.1 (not in the thesis itself).
+    """
     page = params.hole_fraction * mask.shape[0] * mask.shape[1]
     return int(max(params.min_hole_px, min(page, params.hole_of_ink * int(mask.sum()))))
 
 
 def remove_specks(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
-    """Drop 8-connected ink components of at most ``max_size`` pixels."""
+    """Drop 8-connected ink components of at most ``max_size`` pixels.
+
+    Runs before the thinning of thesis section 3.1 (not in the thesis itself); ``ink`` shape (H, W) bool.
+    """
     mask = np.asarray(ink, dtype=bool)
     labels, sizes = _component_sizes(mask)
     if len(sizes) == 1:
@@ -485,6 +500,8 @@ def remove_specks(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
 
 def fill_holes(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
     """Fill holes in the ink of at most ``max_size`` pixels (pinholes).
+
+    Runs before the thinning of thesis section 3.1 (not in the thesis itself); ``ink`` shape (H, W) bool.
 
     Ink is 8-connected (as thinning sees it), so paper is 4-connected: a hole is
     paper that no 4-connected path of paper joins to the page around the
@@ -508,7 +525,10 @@ def fill_holes(ink: ArrayLike, max_size: int) -> NDArray[np.bool_]:
 
 
 def clean(ink: ArrayLike, params: ImageParams = DEFAULT_PARAMS) -> NDArray[np.bool_]:
-    """Remove specks and fill pinholes, relative to the page and the ink (:class:`ImageParams`)."""
+    """Remove specks and fill pinholes, relative to the page and the ink (:class:`ImageParams`).
+
+    Runs before the thinning of thesis section 3.1 (not in the thesis itself); ``ink`` shape (H, W) bool.
+    """
     mask = np.asarray(ink, dtype=bool)
     mask = remove_specks(mask, speck_size(mask, params))
     return fill_holes(mask, hole_size(mask, params))
@@ -516,7 +536,10 @@ def clean(ink: ArrayLike, params: ImageParams = DEFAULT_PARAMS) -> NDArray[np.bo
 
 def check_ink(ink: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS, *,
               polarity: str = "dark") -> None:
-    """Refuse an ink mask that cannot be a character (:class:`ImageError` saying why)."""
+    """Refuse an ink mask that cannot be a character (:class:`ImageError` saying why).
+
+    Thesis section 3.1; ``ink`` shape (H, W) bool.
+    """
 
     n_ink = int(ink.sum())
     if n_ink == 0:
@@ -550,7 +573,10 @@ def check_ink(ink: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS, *,
 
 
 def skeleton_ends(skeleton: ArrayLike) -> NDArray[np.bool_]:
-    """End points of a skeleton: pixels with exactly one 8-neighbour, shape (H, W)."""
+    """End points of a skeleton: pixels with exactly one 8-neighbour, shape (H, W).
+
+    Thesis section 3.1 (the skeleton); ``skeleton`` shape (H, W) bool.
+    """
     from scipy.ndimage import convolve
 
     s = np.asarray(skeleton, dtype=bool)
@@ -559,7 +585,10 @@ def skeleton_ends(skeleton: ArrayLike) -> NDArray[np.bool_]:
 
 
 def check_skeleton(skeleton: NDArray[np.bool_], params: ImageParams = DEFAULT_PARAMS) -> None:
-    """Refuse a skeleton with more ends than any character has (noise or texture)."""
+    """Refuse a skeleton with more ends than any character has (noise or texture).
+
+    Thesis section 3.1; ``skeleton`` shape (H, W) bool.
+    """
     n_ends = int(skeleton_ends(skeleton).sum())
     if n_ends > params.max_skeleton_ends:
         raise ImageError(
@@ -737,7 +766,10 @@ def _as_array(x: Any, attr: str) -> NDArray[Any]:
 
 
 def plot_image(character: Any, ax: Any = None, **kwargs: Any) -> Any:
-    """Draw the gray image (0 = black); returns the ``AxesImage``."""
+    """Draw the gray image (0 = black); returns the ``AxesImage``.
+
+    Thesis section 3.1 (Fig. 3.1 shows the character); y points down.
+    """
     from ._plot import get_ax, image_axes
 
     ax = get_ax(ax)
@@ -748,7 +780,10 @@ def plot_image(character: Any, ax: Any = None, **kwargs: Any) -> Any:
 
 
 def plot_ink(character: Any, ax: Any = None, *, color: str = "black", **kwargs: Any) -> Any:
-    """Draw the binarized ink in ``color`` on white; returns the ``AxesImage``."""
+    """Draw the binarized ink in ``color`` on white; returns the ``AxesImage``.
+
+    Thesis section 3.1 and Algorithm 1 (the ink below the threshold); y points down.
+    """
     from matplotlib.colors import ListedColormap
 
     from ._plot import get_ax, image_axes

@@ -49,9 +49,40 @@ it must follow) and rule 2 chooses among the strokes that may come next; when
 the constraints contradict each other rule 2 alone decides
 (:func:`_order_group`).
 
-Not covered: the Korean habit of writing the left bars of ㅓ/ㅕ/ㅔ before
-the vertical (CJK writes such bars after the vertical, as in 彐), and
-exceptions such as 九 (丿 first) or 火 (the two dots first).
+Korean (``OrderParams(script="hangul")``, :func:`hangul_vowels`,
+:func:`hangul_constraints`).  Hangul follows the same direction rules and the
+same cuts (rule 1: 가 is ㄱ | ㅏ, 한 is ㅎㅏ / ㄴ), but a syllable is written
+jamo by jamo -- initial consonant, vowel, final consonant -- and the vowel's
+long vertical (its *stem*: ㅏ ㅓ ㅣ ㅐ ㅔ ...) sets the order of the bars on it:
+
+H1. **The initial consonant first.**  Every stroke that lies to the left of
+    the stem and starts above its lower end (the initial consonant, and the
+    ㅗ ㅜ ㅡ of a compound vowel such as ㅘ ㅝ ㅢ) is written before the stem's
+    vowel.  This holds even where no cut separates them (the right-falling
+    stroke of ㅅ in 서 runs on under the bar of ㅓ).
+H2. **Left bars before the stem.**  A short horizontal bar that ends on the
+    stem from the left (ㅓ ㅕ ㅔ ㅖ ㅝ ㅞ) is written before it, top bar first
+    (ㅕ: upper bar, lower bar, stem).  CJK writes such bars after the vertical
+    they lean on, so rule 2 would put the stem first (it starts higher).
+H3. **Right bars after the stem** (ㅏ ㅑ ㅐ ㅒ ㅘ): a short bar that starts on
+    the stem and runs right.
+H4. **Stems left to right** (ㅐ ㅔ ㅖ ㅒ: ㅏ/ㅓ/ㅕ/ㅑ first, then ㅣ): a stem
+    comes after the stems to its left and their right bars.
+
+The vowel's stem and bars are never separated by a cut.  The other Hangul
+rules are the CJK rules: ㅗ (short vertical, then the horizontal) and ㅜ
+(horizontal, then the short vertical) follow from rule 2; ㅇ is one stroke
+from its top, counter-clockwise; ㄱ (horizontal, then down) and ㄴ (down, then
+right) are one stroke each from their upper end; ㅅ is the left-falling stroke,
+then the right-falling one; ㅎ is its short top stroke, the horizontal, then ㅇ
+(rule 2); ㄹ and ㅁ follow rule 5; and the final consonant comes last (it
+starts lowest, or is cut off below).  Rule 4 does not apply: Hangul has no
+final dot (the top strokes of ㅊ ㅎ are written first).  The stem is found by
+geometry alone (:func:`is_stem`), never from the syllable's name.
+
+Not covered: CJK exceptions such as 九 (丿 first) or 火 (the two dots
+first); in Hangul, a bar that rises so steeply (> ``horizontal_deg``) that it
+is read as a left-falling stroke.
 
 References
 ----------
@@ -65,7 +96,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from .errors import InputError
 from .strokes import Stroke
+
+SCRIPTS = ("cjk", "hangul")
 
 
 @dataclass(frozen=True)
@@ -116,6 +150,27 @@ class OrderParams:
         A dot in the top ``corner_frac`` of the whole character and in this
         right fraction of it is written last of all (rule 4; the top dot of
         宀 or 户 lies further in and is written first).
+    script : {"cjk", "hangul"}
+        ``"cjk"`` (default): the Chinese rules 1-6.  ``"hangul"``: the same
+        rules plus the Korean rules H1-H4 (the vowel's bars by its stem, the
+        initial consonant first) and without rule 4.
+    stem_frac : float
+        Hangul: a vowel stem spans at least this fraction of the character's height.
+    stem_vertical : float
+        Hangul: a stem's height is at least this fraction of its length (it
+        goes mostly straight down; the serif at its top is allowed).
+    stem_ratio : float
+        Hangul: a stem is at least this many times as tall as every vertical
+        stroke in the left half of the character (the consonant side: the two
+        sides of ㅂ or ㅁ are not a stem).
+    bar_frac : float
+        Hangul: a bar of the vowel is at most this fraction of its stem's length.
+    attach : float
+        Hangul: a bar whose end (left bar) or start (right bar) comes within
+        this many ink widths of the stem is attached to it.
+    final_margin : float
+        Hangul: a stroke that starts less than this many ink widths above the
+        stem's lower end is not part of the initial consonant (H1).
     """
 
     horizontal_deg: float = 25.0
@@ -133,6 +188,18 @@ class OrderParams:
     dot_length: float = 3.5
     corner_frac: float = 0.35
     edge_frac: float = 0.2
+    script: str = "cjk"
+    stem_frac: float = 0.5
+    stem_vertical: float = 0.75
+    stem_ratio: float = 1.25
+    bar_frac: float = 0.6
+    attach: float = 1.0
+    final_margin: float = 1.5
+
+    def __post_init__(self) -> None:
+        if self.script not in SCRIPTS:
+            raise InputError(f"unknown script {self.script!r}: choose one of {', '.join(SCRIPTS)} "
+                             "(\"hangul\" for Korean, \"cjk\" for Chinese and Japanese)")
 
 
 def _end_width(s: Stroke, at_start: bool) -> float:

@@ -630,7 +630,10 @@ def plot_curve(rep: Reproduction | ArrayLike, *, ax: Any = None, label: str = "c
 
 def plot_strokes(strokes: list[Stroke], image: ArrayLike | None = None, *, shape: tuple[int, int] | None = None,
                  ax: Any = None) -> Any:
-    """Strokes in writing order (numbered, an arrow at each end) over a faint image; returns the axes."""
+    """Strokes in writing order (numbered, an arrow at each end) over a faint image; returns the axes.
+
+    Thesis Fig. 3.13 / chapter 5; ``image`` shape (H, W).
+    """
     from ._plot import get_ax, image_axes
 
     ax = get_ax(ax)
@@ -701,7 +704,10 @@ def plot_overview(rep: Reproduction, *, fig: Any = None) -> Any:
 
 # --------------------------------------------------------------------------- files (the demo, learn, draw commands)
 def save_image(img: ArrayLike, path: Any) -> Any:
-    """Write a uint8 image (0 = ink) as PNG; returns the path."""
+    """Write a uint8 image (0 = ink) as PNG; returns the path.
+
+    Thesis chapter 5 (the drawings of Figs. 5.2-5.4); ``img`` shape (H, W) uint8.
+    """
     from pathlib import Path
 
     from PIL import Image
@@ -714,6 +720,8 @@ def save_image(img: ArrayLike, path: Any) -> Any:
 def write_report(rep: Reproduction, out_dir: Any, *, robot: bool = True,
                  note: Callable[[str], None] | None = None) -> list[Any]:
     """Write the drawings, figures, metrics and the robot animation of a reproduction.
+
+    Thesis chapters 4-5 (Figs. 5.2-5.5 and 5.7).
 
     Files in ``out_dir`` (which must exist; see :func:`callitools._io.prepare_output_dir`):
     ``original.png``, ``strokes.png``, ``before.png``, ``after_<k>.png`` (Figs.
@@ -741,9 +749,15 @@ def write_report(rep: Reproduction, out_dir: Any, *, robot: bool = True,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from ._io import MARKER
+
     out = Path(out_dir)
     written = [save_image(rep.original, out / "original.png")]
     its = snapshot_iterations(len(rep.curve) - 1)
+    if (out / MARKER).exists():  # our own folder: drop the after_<k>.png of an earlier run with other iterations
+        for old in out.glob("after_*.png"):
+            if old.name not in {f"after_{k}.png" for k in its if k}:
+                old.unlink()
     for k in its:
         written.append(save_image(rep.snapshots[k], out / ("before.png" if k == 0 else f"after_{k}.png")))
     figures = {
@@ -784,6 +798,8 @@ def _robot_html(rep: Reproduction, path: Any, note: Callable[[str], None] | None
 
 class LiveLearning:
     """A live view of the learning for notebooks: the drawing and the learning curve, updated in place.
+
+    Thesis chapter 5 (Figs. 5.2-5.5 while they are made).
 
     Pass it as ``reproduce(..., callback=LiveLearning(iterations))``: one figure
     is displayed once and redrawn after every iteration through an

@@ -521,7 +521,10 @@ def plot_learning_curve(results: PolicySearchResult | dict[str, PolicySearchResu
 
 
 def plot_exploration(results: PolicySearchResult | dict[str, PolicySearchResult], ax: Any = None) -> Any:
-    """Exploration standard deviation per iteration: the mean over parameters, with the min-max band."""
+    """Exploration standard deviation per iteration: the mean over parameters, with the min-max band.
+
+    Thesis section 2.6, Eq. 2.17 (the exploration covariance).
+    """
     from ._plot import get_ax
 
     ax = get_ax(ax)
@@ -540,7 +543,10 @@ def plot_exploration(results: PolicySearchResult | dict[str, PolicySearchResult]
 
 def plot_covariance_ellipses(result: PolicySearchResult, dims: tuple[int, int] = (0, 1), ax: Any = None,
                              every: int = 5, n_std: float = 2.0) -> Any:
-    """The mean's path and ``n_std`` ellipses of the exploration covariance in two parameters."""
+    """The mean's path and ``n_std`` ellipses of the exploration covariance in two parameters.
+
+    Thesis section 2.6, Eq. 2.17.
+    """
     from matplotlib.patches import Ellipse
 
     from ._plot import get_ax

@@ -233,6 +233,8 @@ def plot_strokes(strokes: list[Stroke], image: Any = None, ax: Any = None, *, nu
                  arrows: bool = True, lw: float = 2.0, cmap: str = "tab10") -> Any:
     """Draw strokes in order over the character: colour per stroke, order numbers at the starts, arrow at the ends.
 
+    Thesis Fig. 3.13; ``strokes`` a list of :class:`Stroke`, ``image`` shape (H, W).
+
     Parameters
     ----------
     strokes : list of Stroke
@@ -278,7 +280,10 @@ def plot_strokes(strokes: list[Stroke], image: Any = None, ax: Any = None, *, nu
 
 def save_strokes_plot(strokes: list[Stroke], image: Any, path: Any, *, title: str | None = None,
                       dpi: int = 110) -> Any:
-    """Write :func:`plot_strokes` over ``image`` to a PNG at ``path`` (no display needed); returns the path."""
+    """Write :func:`plot_strokes` over ``image`` to a PNG at ``path`` (no display needed); returns the path.
+
+    Thesis Fig. 3.13 (used by ``callitools extract --plot``).
+    """
     from matplotlib.figure import Figure  # no pyplot: works headless and leaves a notebook's backend alone
 
     fig = Figure(figsize=(5, 5))

@@ -147,3 +147,12 @@ def test_star_shaped_lookup_matches_outline():
     assert np.abs(b.radius(phi) - rho).max() < 0.03  # half-degree table; worst at the cusp of the tip
     assert np.median(np.abs(b.radius(phi) - rho)) < 2e-3
     assert isinstance(get_brush("ellipse"), Ellipse) and isinstance(get_brush(Round()), Round)
+
+
+def test_render_bad_inputs_are_input_errors():
+    s = Stroke.from_points([[10, 10], [50, 50]], 5.0)
+    with pytest.raises(InputError, match="list of Stroke"):
+        render(None, (64, 64))
+    with pytest.raises(InputError, match="Mpx"):
+        render([s], (100_000, 100_000))  # refused before allocating 75 GB
+    assert np.array_equal(render(s, (64, 64)), render([s], (64, 64)))  # one stroke is a drawing too

@@ -27,6 +27,8 @@ def test_demo_writes_its_files(demo_dir, capsys):
 
 def test_demo_again_into_its_own_folder(demo_dir):
     assert main(["demo", "--out", str(demo_dir), "--iterations", "0"]) == 0
+    assert not list(demo_dir.glob("after_*.png"))  # no stale drawing of the earlier run
+    assert json.loads((demo_dir / "metrics.json").read_text())["iterations"] == 0
 
 
 def test_demo_refuses_a_foreign_folder(tmp_path, capsys):
