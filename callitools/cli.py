@@ -18,14 +18,9 @@ def _progress(message: str) -> None:
 
 # ---------------------------------------------------------------- figures (all chapters)
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
-    from .errors import InputError
     from .figures import generate
 
-    if Path(args.out).exists() and not Path(args.out).is_dir():
-        raise InputError(f"{args.out} exists and is not a folder: choose another --out")
-    written = generate(args.out, args.only or None, progress=lambda n: _progress(f"  drawing {n}"))
+    written = generate(args.out, args.only or None, force=args.force, progress=lambda n: _progress(f"  drawing {n}"))
     print(f"wrote {len(written)} figures to {args.out}/")
     return 0
 
@@ -199,6 +194,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("figures", help="regenerate the thesis figures")
     s.add_argument("--out", default="figures", help="output folder (default: figures)")
     s.add_argument("--only", nargs="+", metavar="NAME", help="only these figures")
+    s.add_argument("--force", action="store_true", help="write into a folder callitools did not make")
     s.set_defaults(func=_cmd_figures)
 
     s = sub.add_parser("extract", help="extract the strokes of a character image")

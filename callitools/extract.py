@@ -17,8 +17,8 @@ import inspect
 from dataclasses import dataclass, field
 from typing import Any
 
+from ._random import check_random_state
 from .errors import InputError
-from .gmm import check_random_state
 from .image import CharacterImage, load_character
 from .strokes import Stroke
 

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._random import check_random_state
 from .errors import InputError
 
 _LOG_2PI = float(np.log(2.0 * np.pi))
@@ -84,22 +85,6 @@ def check_data(X: ArrayLike, *, n_components: int | None = None, n_features: int
             f"use at most {arr.shape[0]} components or give more data"
         )
     return arr
-
-
-def check_random_state(random_state: Any, name: str = "random_state") -> np.random.Generator:
-    """``np.random.default_rng(random_state)``, or an :class:`InputError` that says what a seed may be.
-
-    Used by every random step (EM starts, exploration, retrieval samples).
-
-    Accepts None, a non-negative int (or sequence of them), a ``SeedSequence``/``BitGenerator`` or a
-    ``Generator`` (which is returned as is).
-    """
-    try:
-        return np.random.default_rng(random_state)
-    except (TypeError, ValueError) as exc:
-        raise InputError(
-            f"{name} must be None, a non-negative integer or a numpy Generator, got {random_state!r}"
-        ) from exc
 
 
 def _check_number(value: Any, name: str) -> float:

@@ -46,9 +46,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._random import check_random_state
 from .brush import Brush, Layer, get_brush, stroke_layer, to_image
 from .errors import InputError
-from .gmm import check_random_state
 from .reward import correlation, correlation_from_sums, ink_intensity, iou
 from .strokes import Stroke
 from .thickness import THICKNESS, ThicknessParams, thickness_circles, widths_along, with_thickness

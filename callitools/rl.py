@@ -57,8 +57,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ._random import check_random_state
 from .errors import InputError
-from .gmm import check_random_state
 
 __all__ = [
     "PowerParams", "PIBBParams", "PolicySearchResult", "power", "pibb", "reward_weights", "power_update",

@@ -40,10 +40,10 @@ from typing import Any
 
 import numpy as np
 
+from ._random import check_random_state
 from .agent import AgentParams, run_agent
 from .axes import N_SIGMA, intersections, major_axes
 from .errors import InputError
-from .gmm import check_random_state
 from .image import CharacterImage
 from .strokes import RetrievalParams, Stroke, retrieve_strokes
 

@@ -24,8 +24,12 @@ def registry() -> dict[str, Callable[[], Any]]:
 
 
 def generate(out_dir: str | Path = "figures", names: Iterable[str] | None = None, *, dpi: int = 110,
-             progress: Callable[[str], None] | None = None) -> list[Path]:
-    """Render figures to ``out_dir/<name>.png`` and return the paths written."""
+             force: bool = False, progress: Callable[[str], None] | None = None) -> list[Path]:
+    """Render figures to ``out_dir/<name>.png`` and return the paths written.
+
+    ``out_dir`` must be new, empty or made by callitools (it carries a marker file);
+    anything else is refused unless ``force`` is set (see :mod:`callitools._io`).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -38,8 +42,9 @@ def generate(out_dir: str | Path = "figures", names: Iterable[str] | None = None
     unknown = [n for n in wanted if n not in figs]
     if unknown:
         raise InputError(f"unknown figure(s) {', '.join(unknown)}; known: {', '.join(figs)}")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    from .._io import prepare_output_dir
+
+    out = prepare_output_dir(out_dir, force=force)
     written = []
     for name in wanted:
         if progress:
