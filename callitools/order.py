@@ -55,9 +55,9 @@ same cuts (rule 1: 가 is ㄱ | ㅏ, 한 is ㅎㅏ / ㄴ), but a syllable is wri
 jamo by jamo -- initial consonant, vowel, final consonant -- and the vowel's
 long vertical (its *stem*: ㅏ ㅓ ㅣ ㅐ ㅔ ...) sets the order of the bars on it:
 
-H1. **The initial consonant first.**  Every stroke that lies to the left of
-    the stem and starts above its lower end (the initial consonant, and the
-    ㅗ ㅜ ㅡ of a compound vowel such as ㅘ ㅝ ㅢ) is written before the stem's
+H1. **The initial consonant first.**  The strokes that lie to the left of
+    the stem and start above its lower end (the initial consonant, and the
+    ㅗ ㅜ ㅡ of a compound vowel such as ㅘ ㅝ ㅢ) are written before the stem's
     vowel.  This holds even where no cut separates them (the right-falling
     stroke of ㅅ in 서 runs on under the bar of ㅓ).
 H2. **Left bars before the stem.**  A short horizontal bar that ends on the
@@ -68,8 +68,14 @@ H3. **Right bars after the stem** (ㅏ ㅑ ㅐ ㅒ ㅘ): a short bar that starts
     the stem and runs right.
 H4. **Stems left to right** (ㅐ ㅔ ㅖ ㅒ: ㅏ/ㅓ/ㅕ/ㅑ first, then ㅣ): a stem
     comes after the stems to its left and their right bars.
+H5. **The final consonant last**, also where the stem runs down beside it
+    (밥, 섭 in a Myeongjo font): of the strokes left of the stem, a lower band
+    that starts below the vowel's bars and the middle of the stem, is neither
+    a ㅗ ㅜ ㅡ under the initial nor hangs from it, is the final consonant;
+    its rungs that meet the stem low down are not bars of ㅓ (``bar_zone``).
 
-The vowel's stem and bars are never separated by a cut.  The other Hangul
+H1-H5 are constraints like rules 3 and 5 (and win over them); the vowel's
+stem and bars are never separated by a cut, and no cut goes against H1-H5.  The other Hangul
 rules are the CJK rules: ㅗ (short vertical, then the horizontal) and ㅜ
 (horizontal, then the short vertical) follow from rule 2; ㅇ is one stroke
 from its top, counter-clockwise; ㄱ (horizontal, then down) and ㄴ (down, then
@@ -82,7 +88,9 @@ geometry alone (:func:`is_stem`), never from the syllable's name.
 
 Not covered: CJK exceptions such as 九 (丿 first) or 火 (the two dots
 first); in Hangul, a bar that rises so steeply (> ``horizontal_deg``) that it
-is read as a left-falling stroke.
+is read as a left-falling stroke, and a final consonant that starts with a
+long horizontal under the initial's left edge (a final ㄷ beside a stem that
+runs down to the bottom is then taken for the ㅡ of a compound vowel).
 
 References
 ----------
@@ -152,8 +160,8 @@ class OrderParams:
         宀 or 户 lies further in and is written first).
     script : {"cjk", "hangul"}
         ``"cjk"`` (default): the Chinese rules 1-6.  ``"hangul"``: the same
-        rules plus the Korean rules H1-H4 (the vowel's bars by its stem, the
-        initial consonant first) and without rule 4.
+        rules plus the Korean rules H1-H5 (the initial consonant first, the
+        vowel's bars by its stem, the final consonant last) and without rule 4.
     stem_frac : float
         Hangul: a vowel stem spans at least this fraction of the character's height.
     stem_vertical : float
@@ -165,12 +173,15 @@ class OrderParams:
         sides of ㅂ or ㅁ are not a stem).
     bar_frac : float
         Hangul: a bar of the vowel is at most this fraction of its stem's length.
+    bar_zone : float
+        Hangul: a bar of the vowel lies in this upper fraction of its stem (a
+        rung lower down belongs to a final consonant beside the stem: 섭, 밥).
     attach : float
         Hangul: a bar whose end (left bar) or start (right bar) comes within
         this many ink widths of the stem is attached to it.
     final_margin : float
         Hangul: a stroke that starts less than this many ink widths above the
-        stem's lower end is not part of the initial consonant (H1).
+        stem's lower end is not part of the initial consonant (H1, H5).
     """
 
     horizontal_deg: float = 25.0
@@ -193,6 +204,7 @@ class OrderParams:
     stem_vertical: float = 0.75
     stem_ratio: float = 1.25
     bar_frac: float = 0.6
+    bar_zone: float = 0.75
     attach: float = 1.0
     final_margin: float = 1.5
 
@@ -348,7 +360,7 @@ def _crossing_rule(a: Stroke, b: Stroke, width: float, params: OrderParams) -> i
 
 
 def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params: OrderParams,
-         touch: NDArray[np.bool_]) -> tuple[list[list[int]], float]:
+         touch: NDArray[np.bool_], precede: NDArray[np.bool_] | None = None) -> tuple[list[list[int]], float]:
     """Split a group by a line across ``axis`` (0: a vertical line, left | right; 1: top / bottom).
 
     Each stroke belongs to the side where it starts.  A line is a cut if every
@@ -357,7 +369,10 @@ def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params:
     of 土 or 扌 runs on under the right part: it *starts* on the left); no bound
     strokes (:func:`bound_pairs`) are separated; and both sides hold strokes.
     Of all cuts the one with the least spill is taken (the middle of the best
-    run); the caller cuts the two sides again.
+    run); the caller cuts the two sides again.  With ``precede`` (``(n, n)``
+    bool, ``precede[i, j]``: stroke ``i`` must come before ``j``; the Hangul
+    rules) a cut must not put a stroke on the first side that must follow one
+    on the second.
 
     Returns
     -------
@@ -388,6 +403,8 @@ def _cut(idx: list[int], strokes: list[Stroke], axis: int, width: float, params:
         if not ok.all():
             continue
         if touch[np.ix_(ids[first], ids[~first])].any():
+            continue
+        if precede is not None and precede[np.ix_(ids[~first], ids[first])].any():
             continue
         total = float(spill.sum())
         if best is None or total < best[0] - 1e-9:
@@ -435,12 +452,244 @@ def bound_pairs(strokes: list[Stroke], width: float, params: OrderParams) -> NDA
     return out
 
 
+@dataclass(frozen=True)
+class Vowel:
+    """A vertical vowel stroke of Hangul (its *stem*) and the bars on it (rules H2-H4).
+
+    Attributes
+    ----------
+    stem : int
+        Index of the long vertical (ㅣ of ㅏ ㅓ ㅣ ㅐ ㅔ ...).
+    left_bars : tuple of int
+        Short bars that end on the stem from the left (ㅓ ㅕ), top first: written before the stem.
+    right_bars : tuple of int
+        Short bars that start on the stem and run right (ㅏ ㅑ), top first: written after it.
+    """
+
+    stem: int
+    left_bars: tuple[int, ...] = ()
+    right_bars: tuple[int, ...] = ()
+
+    @property
+    def members(self) -> tuple[int, ...]:
+        """The stem and all its bars."""
+        return (self.stem, *self.left_bars, *self.right_bars)
+
+
+def _box(strokes: list[Stroke]) -> NDArray[np.float64]:
+    """``[x0, y0, x1, y1]`` of all stroke points."""
+    pts = np.vstack([s.points for s in strokes])
+    return np.array([*pts.min(axis=0), *pts.max(axis=0)])
+
+
+def _goes_down(s: Stroke, params: OrderParams) -> bool:
+    """Most of the stroke's path goes down: its height is ``stem_vertical`` of its length or more."""
+    return s.length > 0 and float(np.ptp(s.points[:, 1])) >= params.stem_vertical * s.length
+
+
+def is_stem(k: int, strokes: list[Stroke], params: OrderParams = OrderParams(),
+            box: NDArray[np.float64] | None = None) -> bool:
+    """Hangul: is ``strokes[k]`` the long vertical (stem) of a vowel such as ㅏ ㅓ ㅣ ㅐ ㅔ?
+
+    By geometry only: a stem goes (almost) straight down (height at least
+    ``stem_vertical`` x its length, so ㄱ ㄴ and other folds are not stems),
+    spans at least ``stem_frac`` of the character's height, lies in the right
+    half of the character (the vowel is right of the initial consonant), and is
+    at least ``stem_ratio`` times as tall as every stroke going down in the left
+    half (so the two sides of ㅂ or ㅁ in 브 or 므 are not a stem, while the
+    short ㄱ of 기 leaves the ㅣ a stem).
+    """
+    box = _box(strokes) if box is None else box
+    s = strokes[k]
+    h = float(np.ptp(s.points[:, 1]))
+    if not _goes_down(s, params) or h < params.stem_frac * (box[3] - box[1]):
+        return False
+    mid = 0.5 * (box[0] + box[2])
+    if s.points[:, 0].mean() < mid:
+        return False
+    return all(h >= params.stem_ratio * float(np.ptp(o.points[:, 1])) for o in strokes
+               if o is not s and o.points[:, 0].mean() < mid and _goes_down(o, params))
+
+
+def _distance(points: NDArray[np.float64], s: Stroke) -> tuple[float, NDArray[np.float64]]:
+    """Smallest distance from ``points`` to stroke ``s`` and the nearest point of ``s``."""
+    d = np.linalg.norm(points[:, None, :] - s.points[None, :, :], axis=2)
+    i, j = np.unravel_index(int(np.argmin(d)), d.shape)
+    return float(d[i, j]), s.points[j]
+
+
+def _top_first(ids: list[int], strokes: list[Stroke]) -> tuple[int, ...]:
+    return tuple(sorted(ids, key=lambda k: float(strokes[k].start[1])))
+
+
+def _starts_on_a_vertical(i: int, strokes: list[Stroke], reach: float, params: OrderParams) -> bool:
+    """Stroke ``i`` starts on another stroke that goes down: it is a rung (the bars of ㅂ), not a free bar."""
+    return any(k != i and _goes_down(o, params) and _distance(strokes[i].start[None], o)[0] <= reach
+               for k, o in enumerate(strokes))
+
+
+def hangul_vowels(strokes: list[Stroke], width: float, params: OrderParams = OrderParams()) -> list[Vowel]:
+    """The vertical vowels of a Hangul syllable, left to right (rules H2-H4).
+
+    The stems are found by :func:`is_stem`.  A *bar* is a short stroke (at most
+    ``bar_frac`` of the stem's length) within ``horizontal_deg`` of the
+    horizontal.  A bar whose first third comes within ``attach`` ink widths of
+    the stem and that ends right of it is a right bar (ㅏ); one whose last third
+    comes that close, that starts left of it and not on another stroke going
+    down, is a left bar (ㅓ; a rung such as the bars of a final ㅂ that run on
+    to the stem is not).  It may start on a ring (ㅕ touching ㅇ in 영).  A bar
+    lies in the upper ``bar_zone`` of its stem: lower down, a short horizontal
+    that meets the stem is a rung of a final consonant.  Stems are
+    taken left to right and a bar belongs to the first stem that claims it, so
+    the bar of ㅐ (from the first stem to the second) is a right bar of the
+    first one.
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+        Oriented strokes (writing direction).
+    width : float
+        Typical ink width (px).
+
+    Returns
+    -------
+    list of Vowel
+        Empty if the syllable has no vertical vowel (그, 글, 무).
+    """
+    if len(strokes) < 1:
+        return []
+    box = _box(strokes)
+    stems = sorted((k for k in range(len(strokes)) if is_stem(k, strokes, params, box)),
+                   key=lambda k: float(strokes[k].points[:, 0].mean()))
+    reach = params.attach * width
+    taken = set(stems)
+    out = []
+    for k in stems:
+        stem = strokes[k]
+        top, bottom = float(stem.points[:, 1].min()), float(stem.points[:, 1].max())
+        left, right = [], []
+        for i, s in enumerate(strokes):
+            if i in taken or not _is_flat(s, params) or s.length > params.bar_frac * stem.length:
+                continue
+            if s.points[:, 1].mean() > top + params.bar_zone * (bottom - top):
+                continue
+            m = max(2, len(s) // 3)
+            d_head, _ = _distance(s.points[:m], stem)
+            d_tail, _ = _distance(s.points[-m:], stem)
+            if d_head <= reach and s.end[0] - _distance(s.end[None], stem)[1][0] > reach:
+                right.append(i)
+            elif (d_tail <= reach and _distance(s.start[None], stem)[1][0] - s.start[0] > reach
+                  and not _starts_on_a_vertical(i, strokes, reach, params)):
+                left.append(i)
+        taken.update(left + right)
+        out.append(Vowel(k, _top_first(left, strokes), _top_first(right, strokes)))
+    return out
+
+
+def _initial_and_final(left: list[int], strokes: list[Stroke], width: float, params: OrderParams,
+                       y_final: float) -> tuple[list[int], list[int]]:
+    """Split the strokes left of the stem into the initial consonant and the final one (H1, H5).
+
+    They are cut into bands, top to bottom, by rule 1's horizontal cuts.  The
+    top band is the initial consonant.  A band below it that holds a
+    horizontal starting under the initial's left edge is the ㅗ ㅜ ㅡ of a
+    compound vowel (ㅘ ㅝ ㅢ), and one that hangs from the bands above (a
+    stroke starts on them: the short vertical of ㅜ) belongs to them; both are
+    written before the stem.  The first other band whose strokes all start
+    below ``y_final`` (the vowel's lowest bar and the middle of its stem) is the
+    final consonant (the final ㅂ of 밥 beside a stem that runs down to the
+    bottom), and so is every band below it; a band higher up is part of the
+    initial consonant (the ㅇ of ㅎ under its horizontal).
+    """
+    if not left:
+        return [], []
+    touch = bound_pairs(strokes, width, params)
+
+    def bands(idx: list[int]) -> list[list[int]]:
+        parts, _ = _cut(idx, strokes, 1, width, params, touch) if len(idx) > 1 else ([idx], np.inf)
+        return [b for p in parts for b in bands(p)] if len(parts) > 1 else [idx]
+
+    rows = bands(left)
+    x_left = min(float(strokes[i].points[:, 0].min()) for i in rows[0])
+    initial = list(rows[0])
+    reach = params.attach * width
+    for k, row in enumerate(rows[1:], start=1):
+        under = any(_is_flat(strokes[i], params) and strokes[i].start[0] <= x_left + width for i in row)
+        hangs = any(_distance(strokes[i].start[None], strokes[j])[0] <= reach for i in row for j in initial)
+        low = all(strokes[i].start[1] > y_final for i in row)
+        if low and not (under or hangs):
+            return initial, [i for r in rows[k:] for i in r]
+        initial += row
+    return initial, []
+
+
+def _is_flat(s: Stroke, params: OrderParams) -> bool:
+    """The chord is within ``horizontal_deg`` of the horizontal."""
+    d = s.end - s.start
+    return len(s) > 1 and bool(np.degrees(np.arctan2(abs(d[1]), abs(d[0]))) <= params.horizontal_deg)
+
+
+def hangul_constraints(strokes: list[Stroke], width: float, params: OrderParams = OrderParams(),
+                       vowels: list[Vowel] | None = None) -> list[tuple[int, int]]:
+    """Pairs ``(i, j)``: stroke ``i`` is written before stroke ``j`` (Hangul rules H1-H5).
+
+    H1: the strokes that are not part of a vertical vowel, lie left of the
+    first stem (reaching at most one ink width past its middle) and start more
+    than ``final_margin`` ink widths above the stem's lower end are the
+    initial consonant (and the ㅗ ㅜ ㅡ of ㅘ ㅝ ㅢ) -- unless they sit in a
+    lower band of their own (:func:`_initial_and_final`) -- and come before
+    every stroke of the vowel.  H2: left bars before their stem.  H3: the stem
+    before its right bars.  H4: a stem and its right bars before the next stem
+    to the right and that stem's left bars.  H5: a final consonant found
+    beside the stem (the lower band) comes after the whole vowel; a final
+    below the stem needs no rule (it starts lowest, rule 2, or is cut off
+    below, rule 1).
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+        Oriented strokes.
+    width : float
+        Typical ink width (px).
+    vowels : list of Vowel, optional
+        From :func:`hangul_vowels` (computed if not given).
+
+    Returns
+    -------
+    list of (int, int)
+    """
+    vowels = hangul_vowels(strokes, width, params) if vowels is None else vowels
+    if not vowels:
+        return []
+    pairs: list[tuple[int, int]] = []
+    for v in vowels:
+        pairs += [(b, v.stem) for b in v.left_bars]  # H2
+        pairs += [(v.stem, b) for b in v.right_bars]  # H3
+    for a, b in zip(vowels[:-1], vowels[1:]):  # H4
+        pairs += [(i, j) for i in (a.stem, *a.right_bars) for j in (b.stem, *b.left_bars)]
+    stem = strokes[vowels[0].stem]
+    x_stem = float(np.median(stem.points[:, 0]))
+    y_low = float(stem.points[:, 1].max()) - params.final_margin * width
+    in_vowel = {i for v in vowels for i in v.members}
+    left = [i for i, s in enumerate(strokes)
+            if i not in in_vowel and s.points[:, 0].max() <= x_stem + width and s.start[1] < y_low]
+    bars = [i for v in vowels for i in (*v.left_bars, *v.right_bars)]
+    y_final = max([float(stem.points[:, 1].mean())] + [float(strokes[i].points[:, 1].max()) for i in bars])
+    initial, final = _initial_and_final(left, strokes, width, params, y_final)
+    members = [i for v in vowels for i in v.members]
+    pairs += [(i, j) for i in initial for j in vowels[0].members]  # H1
+    pairs += [(j, i) for i in final for j in members]  # H5
+    return pairs
+
+
 def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) -> list[int]:
     """Writing order of (already oriented) strokes.
 
     Parameters
     ----------
     strokes : list of Stroke
+    params : OrderParams
+        ``script="hangul"`` adds the Korean rules H1-H5 (module docstring).
 
     Returns
     -------
@@ -451,22 +700,33 @@ def order_strokes(strokes: list[Stroke], params: OrderParams = OrderParams()) ->
         return []
     width = _typical_width(strokes)
     touch = bound_pairs(strokes, width, params)
+    hangul = params.script == "hangul"
+    pairs: list[tuple[int, int]] = []
+    precede = None
+    if hangul:
+        vowels = hangul_vowels(strokes, width, params)
+        pairs = hangul_constraints(strokes, width, params, vowels)
+        for v in vowels:  # a vowel's stem and bars stay in one part
+            touch[np.ix_(v.members, v.members)] = True
+        precede = np.zeros_like(touch)
+        for i, j in pairs:  # and no cut goes against H1-H5
+            precede[i, j] = True
 
     def rec(idx: list[int], depth: int) -> list[int]:
         if len(idx) <= 1 or depth > 40:
-            return _order_group(idx, strokes, width, params)
+            return _order_group(idx, strokes, width, params, pairs)
         # the cleaner of the two cuts (left | right wins a tie)
-        (cols, spill_c), (rows, spill_r) = (_cut(idx, strokes, axis, width, params, touch) for axis in (0, 1))
+        (cols, spill_c), (rows, spill_r) = (_cut(idx, strokes, axis, width, params, touch, precede)
+                                            for axis in (0, 1))
         parts = cols if spill_c <= spill_r else rows
         if len(parts) > 1:
             return [k for grp in parts for k in rec(grp, depth + 1)]
-        return _order_group(idx, strokes, width, params)
+        return _order_group(idx, strokes, width, params, pairs)
 
-    # rule 4 for the whole character: a dot at its right edge, near the top, is written last
-    pts = np.vstack([s.points for s in strokes])
-    box = np.array([*pts.min(axis=0), *pts.max(axis=0)])
-    dots = [i for i, s in enumerate(strokes)
-            if len(strokes) > 2 and _is_top_right_dot(s, strokes, box, width, params, params.edge_frac)]
+    # rule 4 for the whole character (not in Hangul): a dot at its right edge, near the top, is written last
+    box = _box(strokes)
+    dots = [i for i, s in enumerate(strokes) if not hangul and len(strokes) > 2
+            and _is_top_right_dot(s, strokes, box, width, params, params.edge_frac)]
     return rec([i for i in range(len(strokes)) if i not in dots], 0) + dots
 
 
@@ -504,18 +764,29 @@ def _position(a: Stroke, b: Stroke, width: float, params: OrderParams) -> int:
     return -1 if ya < yb else (1 if ya > yb else 0)
 
 
-def _order_group(idx: list[int], strokes: list[Stroke], width: float, params: OrderParams) -> list[int]:
+def _order_group(idx: list[int], strokes: list[Stroke], width: float, params: OrderParams,
+                 pairs: list[tuple[int, int]] | None = None) -> list[int]:
     """Order one group that cannot be cut.
 
     Rules 3 and 5 (crossings, shared starts) are hard constraints: a stroke is
-    written only after every stroke that must precede it.  Among the strokes
-    that may come next, rule 2 picks the one that starts highest (then
-    leftmost), by pairwise vote.  If the constraints contradict each other the
-    position rule alone decides.  Rule 4 then moves top-right dots to the end.
+    written only after every stroke that must precede it; so are the Hangul
+    rules H1-H5 (``pairs``, from :func:`hangul_constraints`), which win over
+    rules 3 and 5 for the pairs they order.  Among the strokes that may come
+    next, rule 2 picks the one that starts highest (then leftmost), by pairwise
+    vote.  If the constraints contradict each other the position rule alone
+    decides.  Rule 4 then moves top-right dots to the end (not in Hangul).
     """
     before: dict[int, set[int]] = {i: set() for i in idx}  # before[j]: strokes that must precede j
+    members = set(idx)
+    fixed = set()
+    for i, j in pairs or ():
+        if i in members and j in members:
+            before[j].add(i)
+            fixed.update({(i, j), (j, i)})
     for ii, i in enumerate(idx):
         for j in idx[ii + 1:]:
+            if (i, j) in fixed:
+                continue
             c = _shared_start(strokes[i], strokes[j], width, params) or _crossing_rule(
                 strokes[i], strokes[j], width, params)
             if c < 0:
@@ -534,5 +805,6 @@ def _order_group(idx: list[int], strokes: list[Stroke], width: float, params: Or
     pts = np.vstack([strokes[i].points for i in idx])
     box = np.array([*pts.min(axis=0), *pts.max(axis=0)])
     group = [strokes[i] for i in idx]
-    dots = [i for i in out if len(idx) > 2 and _is_top_right_dot(strokes[i], group, box, width, params)]
+    dots = [i for i in out if params.script != "hangul" and len(idx) > 2
+            and _is_top_right_dot(strokes[i], group, box, width, params)]
     return [i for i in out if i not in dots] + dots

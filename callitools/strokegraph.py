@@ -55,7 +55,8 @@ agent by an explicit graph of the skeleton:
    pixel chains are already ordered, so a moving average gives the same curve
    at a fraction of the cost.
 8. **Direction and order** of the strokes by the rules of
-   :mod:`callitools.order` (the thesis gives none).
+   :mod:`callitools.order` (the thesis gives none): the CJK rules by default,
+   the Korean ones with ``script="hangul"``.
 
 Why beyond the thesis: the thesis's agent sees only major axes, so it cannot
 tell a crossing from a touch, gives no writing order or direction, and its GMM
@@ -928,7 +929,10 @@ def extract_default(character: CharacterImage, *, random_state: Any = 0,
         The method is deterministic; accepted for the common interface.
     **params
         Fields of :class:`GraphParams` or :class:`callitools.order.OrderParams`
-        (or ``graph=GraphParams(...)``, ``order=OrderParams(...)``).
+        (or ``graph=GraphParams(...)``, ``order=OrderParams(...)``).  In
+        particular ``script="hangul"`` orders the strokes by the Korean rules
+        (initial consonant, vowel, final consonant; the left bars of ㅓ ㅕ ㅔ
+        before their stem), ``script="cjk"`` (default) by the Chinese ones.
 
     Returns
     -------

@@ -6,6 +6,7 @@ from hypothesis import strategies as st
 from callitools.order import (
     OrderParams,
     _is_top_right_dot,
+    hangul_vowels,
     is_closed,
     order_strokes,
     orient_stroke,
@@ -134,3 +135,209 @@ def test_params_are_frozen():
         pass
     else:  # pragma: no cover
         raise AssertionError("OrderParams must be frozen")
+
+
+# ---------------------------------------------------------------- Hangul (script="hangul")
+
+def ring(cx, cy, r, n=120):
+    a = np.linspace(0, 2 * np.pi, n)
+    return Stroke(np.column_stack([cx + r * np.cos(a), cy + r * np.sin(a)]), np.full(n, W))
+
+
+def hangul(strokes):
+    """The strokes in Hangul writing order (oriented first, as the extractor does)."""
+    p = OrderParams(script="hangul")
+    oriented = [orient_stroke(s, p) for s in strokes]
+    return [oriented[i] for i in order_strokes(oriented, p)]
+
+
+def same(a, b):
+    """``a`` is stroke ``b`` (a ring may start anywhere, an open stroke may be reversed)."""
+    if is_closed(b):
+        return is_closed(a) and np.allclose(a.points.mean(axis=0), b.points.mean(axis=0), atol=1.0)
+    return np.allclose(a.points, b.points) or np.allclose(a.points, b.points[::-1])
+
+
+def test_script_is_checked():
+    import pytest
+
+    from callitools.errors import InputError
+    from callitools.extract import extract_strokes
+    from callitools.samples import sample_path
+
+    assert OrderParams().script == "cjk"
+    with pytest.raises(InputError, match="hangul"):
+        OrderParams(script="korean")
+    with pytest.raises(InputError, match="hangul"):  # through the entry point too
+        extract_strokes(sample_path("이"), script="korean")
+
+
+def test_hangul_left_bars_before_the_stem_and_right_bars_after():
+    o = ring(75, 110, 30)
+    stem = line((160, 30), (160, 230))
+    up, low = line((115, 95), (160, 95)), line((115, 135), (160, 135))
+    # 여: ㅇ, upper bar, lower bar, then the stem (CJK would write the stem, which starts higher, first)
+    got = hangul([stem, low, o, up])
+    assert [same(g, e) for g, e in zip(got, [o, up, low, stem])] == [True] * 4
+    # 야: ㅇ, the stem, then the bars on its right, top first
+    r_up, r_low = line((160, 95), (205, 95)), line((160, 135), (205, 135))
+    got = hangul([r_low, stem, r_up, o])
+    assert [same(g, e) for g, e in zip(got, [o, stem, r_up, r_low])] == [True] * 4
+
+
+def test_hangul_two_stems_ae_and_e():
+    o = ring(65, 110, 28)
+    left, right = line((140, 30), (140, 230)), line((190, 30), (190, 230))
+    # 애 (ㅏ + ㅣ): left stem, the bar from it to the right stem, right stem
+    bar = line((140, 120), (190, 120))
+    got = hangul([right, bar, o, left])
+    assert [same(g, e) for g, e in zip(got, [o, left, bar, right])] == [True] * 4
+    # 에 (ㅓ + ㅣ): the bar, the left stem, the right stem
+    bar = line((100, 120), (140, 120))
+    got = hangul([right, left, bar, o])
+    assert [same(g, e) for g, e in zip(got, [o, bar, left, right])] == [True] * 4
+
+
+def test_hangul_compound_vowel_wo_and_the_o_u_vowels():
+    # 워: ㅇ, ㅜ (horizontal, short vertical), ㅓ (bar, stem)
+    o = ring(85, 60, 25)
+    u_h, u_v = line((40, 120), (140, 120)), line((95, 120), (95, 190))
+    bar, stem = line((150, 150), (190, 150)), line((190, 30), (190, 230))
+    got = hangul([stem, bar, u_v, o, u_h])
+    assert [same(g, e) for g, e in zip(got, [o, u_h, u_v, bar, stem])] == [True] * 5
+    # 오: ㅇ, the short vertical, the long horizontal; 우: ㅇ, the horizontal, the short vertical
+    o = ring(128, 70, 35)
+    got = hangul([line((40, 170), (216, 170)), line((128, 130), (128, 170)), o])
+    assert [is_closed(got[0]), got[1].length < 60, got[2].length > 150] == [True, True, True]
+    got = hangul([line((128, 140), (128, 200)), line((40, 140), (216, 140)), o])
+    assert [is_closed(got[0]), got[1].length > 150, got[2].length < 80] == [True, True, True]
+
+
+def test_hangul_final_beside_a_long_stem_comes_after_the_vowel():
+    # 밥 as NanumMyeongjo draws it: the stem of ㅏ runs down beside the final ㅂ, whose rungs end on the stem
+    initial = [line((50, 40), (50, 110)), line((110, 40), (110, 110)), line((50, 75), (110, 75)),
+               line((50, 110), (110, 110))]
+    stem, bar = line((160, 30), (160, 230)), line((160, 90), (205, 90))
+    final = [line((70, 150), (70, 200)), line((70, 170), (160, 170)), line((70, 200), (160, 200))]
+    strokes = [orient_stroke(t) for t in final + [bar, stem] + initial]
+    p = OrderParams(script="hangul")
+    vowels = hangul_vowels(strokes, W, p)
+    assert [(v.stem, v.left_bars, v.right_bars) for v in vowels] == [(4, (), (3,))]  # the rungs are not bars of ㅓ
+    got = [strokes[i] for i in order_strokes(strokes, p)]
+    pos = {name: [k for k, g in enumerate(got) if any(same(g, t) for t in group)]
+           for name, group in (("initial", initial), ("vowel", [stem, bar]), ("final", final))}
+    assert max(pos["initial"]) < min(pos["vowel"]) and max(pos["vowel"]) < min(pos["final"])
+    assert pos["vowel"] == [pos["vowel"][0], pos["vowel"][0] + 1] and same(got[pos["vowel"][0]], stem)
+
+
+# -- the bundled samples: each one's writing sequence, in terms of its geometry
+
+def _turns_at(s, corner, w):
+    """The stroke passes within 2.5 ink widths of ``corner`` (a brush rounds it) at least 2 widths from both ends."""
+    d = np.linalg.norm(s.points - corner, axis=1)
+    k = int(np.argmin(d))
+    return d[k] <= 2.5 * w and min(np.linalg.norm(s.points[k] - s.start), np.linalg.norm(s.points[k] - s.end)) > 2 * w
+
+
+def roles(strokes):
+    """Name each stroke by its shape and its place relative to the vowel's stem(s).
+
+    ring (ㅇ), stem (a vertical through at least half the syllable's height, in
+    its right half), lbar / rbar (a short horizontal, less than half the
+    syllable's width, ending on / starting from a stem), bar (another
+    horizontal), giyeok (from its top-left corner round its top-right corner
+    and down: ㄱ and the top of ㄹ), nieun (from its top-left corner round its
+    bottom-left corner and to the right: ㄴ and the bottom of ㄹ), lfall /
+    rfall (the two strokes of ㅅ).
+    """
+    pts = np.vstack([s.points for s in strokes])
+    x0, y0 = pts.min(axis=0)
+    x1, y1 = pts.max(axis=0)
+    w = float(np.median(np.concatenate([s.widths for s in strokes])))
+    stems = [s for s in strokes if np.ptp(s.points[:, 1]) > 0.5 * (y1 - y0)
+             and s.points[:, 0].mean() > (x0 + x1) / 2 and s.end[1] - s.start[1] > 0.75 * s.length]
+
+    def near(p, s):
+        return np.linalg.norm(s.points - p, axis=1).min() <= w
+
+    out = []
+    for s in strokes:
+        d = s.end - s.start
+        flat = abs(d[1]) < 0.45 * d[0]  # within ~25 deg of the horizontal, left to right
+        (bx0, by0), (bx1, by1) = s.points.min(axis=0), s.points.max(axis=0)
+        from_top_left = np.linalg.norm(s.start - (bx0, by0)) <= 1.5 * w
+        if is_closed(s):
+            out.append("ring")
+        elif any(s is t for t in stems):
+            out.append("stem")
+        elif flat and s.length < 0.5 * (x1 - x0) and any(near(s.end, t) and not near(s.start, t) for t in stems):
+            out.append("lbar")
+        elif flat and s.length < 0.5 * (x1 - x0) and any(near(s.start, t) and not near(s.end, t) for t in stems):
+            out.append("rbar")
+        elif from_top_left and _turns_at(s, (bx1, by0), w) and d[1] > 2 * w:
+            out.append("giyeok")
+        elif from_top_left and _turns_at(s, (bx0, by1), w) and d[0] > 2 * w:
+            out.append("nieun")
+        elif flat:
+            out.append("bar")
+        elif d[0] < 0 < d[1]:
+            out.append("lfall")
+        elif d[0] > 0 and d[1] > 0:
+            out.append("rfall")
+        else:
+            out.append("?")
+    return out
+
+
+#: The standard Korean writing sequence of each bundled syllable: initial consonant, vowel, final consonant;
+#: the left bars of ㅓ ㅕ ㅔ ㅖ before their stem, the right bar of ㅏ after it.
+HANGUL_SEQUENCES = {
+    "가": ["giyeok", "stem", "rbar"],
+    "나": ["nieun", "stem", "rbar"],
+    "영": ["ring", "lbar", "lbar", "stem", "ring"],
+    "한": ["bar", "bar", "ring", "stem", "rbar", "nieun"],
+    "글": ["giyeok", "bar", "giyeok", "bar", "nieun"],
+    "서": ["lfall", "rfall", "lbar", "stem"],
+    "예": ["ring", "lbar", "lbar", "stem", "stem"],
+    "이": ["ring", "stem"],
+    "기": ["giyeok", "stem"],
+}
+
+
+def test_bundled_hangul_samples_in_korean_writing_order():
+    from callitools.extract import extract_strokes
+    from callitools.samples import SAMPLES, sample_path
+
+    assert set(HANGUL_SEQUENCES) == set(SAMPLES)
+    wrong = {}
+    for name in SAMPLES:
+        strokes = extract_strokes(sample_path(name), script="hangul")
+        got = roles(strokes)
+        if got != HANGUL_SEQUENCES[name]:
+            wrong[name] = got
+            continue
+        # repeated parts go top to bottom (bars of ㅕ, the two ㅇ of 영, ㅎ's top stroke before its bar,
+        # ㄱ before ㄹ in 글) and left to right (the two stems of ㅖ)
+        for role in ("lbar", "ring", "bar", "giyeok"):
+            ys = [s.start[1] for s, r in zip(strokes, got) if r == role]
+            assert ys == sorted(ys), (name, role)
+        xs = [s.points[:, 0].mean() for s, r in zip(strokes, got) if r == "stem"]
+        assert xs == sorted(xs), name
+        # directions: horizontals left to right, the rest top to bottom, ㅇ from its top counter-clockwise
+        for s, r in zip(strokes, got):
+            if r == "ring":
+                assert s.start[1] <= s.points[:, 1].min() + 1 and s.points[5, 0] < s.points[0, 0], name
+            elif r in ("bar", "lbar", "rbar"):
+                assert s.end[0] > s.start[0], name
+            else:
+                assert s.end[1] > s.start[1], (name, r)
+    assert not wrong, wrong
+
+
+def test_default_script_keeps_the_cjk_order_on_seo():
+    # CJK rules write the long vertical of ㅓ before its bar (the vertical starts higher): the reason for script=
+    from callitools.extract import extract_strokes
+    from callitools.samples import sample_path
+
+    got = roles(extract_strokes(sample_path("서")))
+    assert got.index("stem") < got.index("lbar")
