@@ -36,7 +36,8 @@ def _cmd_extract(args: argparse.Namespace) -> int:
     plot_path = check_new_file(args.plot, force=args.force) if args.plot else None
     if plot_path is not None:
         _check_image_suffix(args.plot, "--plot")
-    res = extract(args.image, method=args.method, random_state=args.seed)
+    order = {"script": args.script} if args.method == "default" else {}
+    res = extract(args.image, method=args.method, random_state=args.seed, **order)
     lengths = ", ".join(f"{s.length:.0f}" for s in res.strokes)
     print(f"{args.image}: {len(res.strokes)} strokes ({args.method} method), lengths in px: {lengths}")
     if json_path is not None:
@@ -82,7 +83,7 @@ def _reproduce_and_report(image, out_dir, args: argparse.Namespace, label: str) 
               f"learning for {args.iterations} iterations")
     try:
         rep = reproduce(image, iterations=args.iterations, seed=args.seed, brush=args.brush,
-                        progress=_progress_bar("learning"))
+                        script=args.script, progress=_progress_bar("learning"))
         written = write_report(rep, out, note=lambda m: _progress(f"  note: {m}"))
     except (CallitoolsError, ValueError, OSError):
         raise
@@ -102,6 +103,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     from .samples import DEFAULT_SAMPLE, load_sample
 
     args.brush = getattr(args, "brush", "droplet")
+    args.script = "hangul"  # the bundled samples are Hangul: Korean stroke order
     return _reproduce_and_report(load_sample(DEFAULT_SAMPLE), args.out, args, f"demo on {DEFAULT_SAMPLE}")
 
 
@@ -119,7 +121,7 @@ def _cmd_draw(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in Image.registered_extensions():
         raise InputError(f"--out {out}: give an image file name, e.g. ending in .png or .jpg")
     try:
-        rep = reproduce(args.image, iterations=0, seed=args.seed, brush=args.brush)
+        rep = reproduce(args.image, iterations=0, seed=args.seed, brush=args.brush, script=args.script)
     except (CallitoolsError, ValueError, OSError):
         raise
     except Exception as exc:
@@ -156,7 +158,7 @@ def _cmd_animate(args: argparse.Namespace) -> int:
     if args.robot not in robot_names():
         raise InputError(f"unknown robot {args.robot!r}: choose one of {', '.join(robot_names())}")
     _progress(f"extracting the strokes of {args.image}")
-    ex = extract(args.image, random_state=args.seed)
+    ex = extract(args.image, random_state=args.seed, script=args.script)
     _progress(f"planning {len(ex.strokes)} strokes for {args.robot} and writing the animation")
     path = animate_strokes_html(ex.strokes, ex.character.shape, out, robot=args.robot, force=True)
     print(f"wrote {path} (open it in a web browser)")
@@ -201,6 +203,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("image", help="character image (PNG, JPEG, ...)")
     s.add_argument("--method", choices=["default", "thesis"], default="default")
     s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
+                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
     s.add_argument("--json", metavar="OUT", help="write the strokes as JSON")
     s.add_argument("--plot", metavar="OUT.png", help="draw the strokes over the image")
     s.add_argument("--force", action="store_true", help="replace existing output files")
@@ -218,6 +222,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", default=None, help="output PNG (default: <image>-drawn.png)")
     s.add_argument("--brush", default="droplet", help="brush model (default droplet)")
     s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
+                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
     s.add_argument("--force", action="store_true")
     s.set_defaults(func=_cmd_draw)
 
@@ -227,6 +233,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", default=None, help="output folder (default: <image>-learned)")
     s.add_argument("--brush", default="droplet")
     s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
+                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
     s.add_argument("--force", action="store_true")
     s.set_defaults(func=_cmd_learn)
 
@@ -235,6 +243,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--html", required=True, metavar="OUT.html")
     s.add_argument("--robot", default="kuka_lwr4")
     s.add_argument("--seed", type=int, default=0)
+    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
+                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
     s.add_argument("--force", action="store_true")
     s.set_defaults(func=_cmd_animate)
     return p

@@ -420,7 +420,7 @@ def _evaluate(policy: StrokeDMP, theta: NDArray[np.float64], k: int, canvas: _Ca
 
 def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: str | Brush = "droplet",
               progress: Callable[[int, int, float], None] | None = None, strokes: list[Stroke] | None = None,
-              method: str = "default", params: LearnParams = LEARN,
+              method: str = "default", script: str = "cjk", params: LearnParams = LEARN,
               thickness: ThicknessParams = THICKNESS,
               callback: Callable[[int, float, NDArray[np.uint8]], None] | None = None) -> Reproduction:
     """Extract, redraw and improve a character by reinforcement learning (chapters 4-5, Eq. 4.1).
@@ -441,6 +441,9 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
         again from the image, section 4.1).
     method : {"default", "thesis"}
         Extraction method when ``strokes`` is not given.
+    script : {"cjk", "hangul"}
+        Stroke-order rules of the default method (:mod:`callitools.order`); the
+        thesis method gives no order and ignores it.
     params : LearnParams
     thickness : ThicknessParams
     callback : callable(iteration, reward, drawing), optional
@@ -469,7 +472,8 @@ def reproduce(image: Any, *, iterations: int = 7, seed: int | None = 0, brush: s
     if strokes is None:
         from .extract import extract
 
-        extraction = extract(image, method=method, random_state=seed)
+        order = {"script": script} if method == "default" else {}
+        extraction = extract(image, method=method, random_state=seed, **order)
         character, base = extraction.character, extraction.strokes
     else:
         character = image if isinstance(image, CharacterImage) else load_character(image)

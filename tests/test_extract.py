@@ -98,3 +98,44 @@ def test_bad_seed_is_an_input_error():
 
     with pytest.raises(InputError, match="random_state"):
         extract_strokes(sample_path(DEFAULT_SAMPLE), random_state="a")
+
+
+def test_cli_script_option_reaches_the_order_rules(tmp_path):
+    import json
+
+    import numpy as np
+
+    from callitools.cli import main
+    from callitools.extract import extract_strokes
+    from callitools.samples import sample_path
+
+    path = sample_path("서")
+    out = {}
+    for script in ("cjk", "hangul"):
+        dest = tmp_path / f"{script}.json"
+        assert main(["extract", str(path), "--script", script, "--json", str(dest)]) == 0
+        out[script] = [np.asarray(s["points"]) for s in json.loads(dest.read_text())["strokes"]]
+        expect = extract_strokes(path, script=script)
+        assert len(expect) == len(out[script])
+        for got, want in zip(out[script], expect):
+            np.testing.assert_allclose(got, want.points, atol=1e-3)
+    # 서: Chinese rules draw the vertical before the bar of ㅓ, Korean rules after it
+    assert not all(np.allclose(a[0], b[0]) for a, b in zip(out["cjk"], out["hangul"]))
+
+
+def test_reproduce_passes_the_script_to_the_extractor():
+    import numpy as np
+
+    from callitools.extract import extract_strokes
+    from callitools.reproduction import reproduce
+    from callitools.samples import load_sample
+
+    character = load_sample("서")
+    rep = reproduce(character, iterations=0, script="hangul")
+    want = extract_strokes(character, script="hangul")
+    # the reproduction resamples each stroke; its order and directions are the extractor's
+    assert len(rep.strokes) == len(want)
+    starts = np.array([s.points[0] for s in rep.strokes])
+    np.testing.assert_allclose(starts, [s.points[0] for s in want], atol=3.0)
+    cjk = reproduce(character, iterations=0, script="cjk")
+    assert not np.allclose([s.points[0] for s in cjk.strokes], starts, atol=3.0)

@@ -18,7 +18,8 @@ def _run(name: str, method: str) -> Any:
     from ..extract import extract
     from ..samples import load_sample
 
-    return extract(load_sample(name), method=method, random_state=0)
+    order = {"script": "hangul"} if method == "default" else {}
+    return extract(load_sample(name), method=method, random_state=0, **order)
 
 
 def _figure(ncols: int, size: float = 4.0) -> tuple[Any, Any]:

@@ -8,7 +8,7 @@ def _demo_extraction() -> Any:
     from ..extract import extract
     from ..samples import DEFAULT_SAMPLE, load_sample
 
-    return extract(load_sample(DEFAULT_SAMPLE), method="default", random_state=0)
+    return extract(load_sample(DEFAULT_SAMPLE), method="default", random_state=0, script="hangul")
 
 
 def fig4_1_thickness() -> Any:

@@ -13,7 +13,7 @@ def _reproduction(name: str | None = None, iterations: int = ITERATIONS) -> Any:
     from ..reproduction import reproduce
     from ..samples import DEFAULT_SAMPLE, load_sample
 
-    return reproduce(load_sample(name or DEFAULT_SAMPLE), iterations=iterations, seed=0)
+    return reproduce(load_sample(name or DEFAULT_SAMPLE), iterations=iterations, seed=0, script="hangul")
 
 
 def _roman(name: str | None) -> str:
@@ -60,7 +60,7 @@ def fig5_1_droplet_drawings() -> Any:
     names = SAMPLES[:5]
     fig, axes = plt.subplots(2, len(names), figsize=(2.4 * len(names), 5.2))
     for k, name in enumerate(names):
-        ex = extract(load_sample(name), method="default", random_state=0)
+        ex = extract(load_sample(name), method="default", random_state=0, script="hangul")
         strokes = with_thickness(ex.strokes, ex.character.thickness)
         axes[0, k].imshow(ex.character.gray, cmap="gray", vmin=0, vmax=1)
         axes[0, k].set_title(_roman(name))

@@ -12,7 +12,7 @@ def _character() -> tuple[list, tuple[int, int]]:
         from ..extract import extract
         from ..samples import DEFAULT_SAMPLE, sample_path
 
-        ex = extract(sample_path(DEFAULT_SAMPLE))
+        ex = extract(sample_path(DEFAULT_SAMPLE), script="hangul")
         return ex.strokes, ex.character.shape
     except Exception:  # noqa: BLE001 - the figure must draw without the extractor
         from ..strokes import Stroke
@@ -88,7 +88,7 @@ def fig5_7_image_to_robot() -> Any:
     from ..samples import DEFAULT_SAMPLE, sample_path
     from ..strokes import plot_strokes
 
-    ex = extract(sample_path(DEFAULT_SAMPLE))
+    ex = extract(sample_path(DEFAULT_SAMPLE), script="hangul")
     robot = load_robot("kuka_lwr4")
     plan = plan_writing(ex.strokes, robot, image_shape=ex.character.shape)
     fig = plt.figure(figsize=(13, 3.6))
