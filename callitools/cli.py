@@ -185,6 +185,17 @@ def _check_image_suffix(path: str, option: str) -> None:
 _IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".pdf", ".svg", ".tif", ".tiff", ".webp", ".eps", ".ps")  # matplotlib
 
 
+def _common_args(s: argparse.ArgumentParser, *, brush: bool = False) -> None:
+    """Options shared by the commands that take a user's image."""
+    if brush:
+        s.add_argument("--brush", choices=["droplet", "round", "ellipse"], default="droplet",
+                       help="brush model (default droplet, chapter 5)")
+    s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
+                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
+    s.add_argument("--force", action="store_true", help="replace existing output files")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="callitools",
@@ -202,12 +213,9 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("extract", help="extract the strokes of a character image")
     s.add_argument("image", help="character image (PNG, JPEG, ...)")
     s.add_argument("--method", choices=["default", "thesis"], default="default")
-    s.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
-                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
     s.add_argument("--json", metavar="OUT", help="write the strokes as JSON")
     s.add_argument("--plot", metavar="OUT.png", help="draw the strokes over the image")
-    s.add_argument("--force", action="store_true", help="replace existing output files")
+    _common_args(s)
     s.set_defaults(func=_cmd_extract)
 
     s = sub.add_parser("demo", help="the whole pipeline on a bundled Korean character")
@@ -220,32 +228,21 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("draw", help="redraw a character from its strokes with a brush model")
     s.add_argument("image")
     s.add_argument("--out", default=None, help="output PNG (default: <image>-drawn.png)")
-    s.add_argument("--brush", default="droplet", help="brush model (default droplet)")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
-                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
-    s.add_argument("--force", action="store_true")
+    _common_args(s, brush=True)
     s.set_defaults(func=_cmd_draw)
 
     s = sub.add_parser("learn", help="improve the drawing of a character by reinforcement learning")
     s.add_argument("image")
     s.add_argument("--iterations", type=int, default=7)
     s.add_argument("--out", default=None, help="output folder (default: <image>-learned)")
-    s.add_argument("--brush", default="droplet")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
-                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
-    s.add_argument("--force", action="store_true")
+    _common_args(s, brush=True)
     s.set_defaults(func=_cmd_learn)
 
     s = sub.add_parser("animate", help="a KUKA arm writes the character: static HTML animation")
     s.add_argument("image")
     s.add_argument("--html", required=True, metavar="OUT.html")
-    s.add_argument("--robot", default="kuka_lwr4")
-    s.add_argument("--seed", type=int, default=0)
-    s.add_argument("--script", choices=["cjk", "hangul"], default="cjk",
-                   help="stroke-order rules: Chinese (cjk, default) or Korean (hangul)")
-    s.add_argument("--force", action="store_true")
+    s.add_argument("--robot", default="kuka_lwr4", help="kuka_lwr4 (default), panda, ur5, ...")
+    _common_args(s)
     s.set_defaults(func=_cmd_animate)
     return p
 
