@@ -14,8 +14,9 @@ Every brush here is *star-shaped* around its centre, so it is fully described
 by its boundary radius ``rho(phi) * r`` at each angle ``phi`` of its own frame
 (u along the motion, v to the left of it). That gives one vectorized renderer
 for all of them: a pixel near a stamp is ink when its distance to the stamp
-centre is below the boundary radius in its direction (no loop over pixels; the
-only Python loop is over the few distinct stamp sizes).
+centre is below the boundary radius in its direction (no Python loop over
+pixels or stamps; cached footprint templates skip the pixels surely inside or
+outside, so only the rims are computed).
 
 Brushes
 -------
@@ -32,6 +33,7 @@ slider can turn it off the direction of motion.
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import Any
@@ -273,21 +275,26 @@ def stamps(points: ArrayLike, widths: ArrayLike, brush: Brush, params: RenderPar
     wid = np.asarray(widths, dtype=float).reshape(-1)
     _check(pts, wid)
     r_pts = brush.r_for_width(wid)
-    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    dp = np.diff(pts, axis=0)
+    seg = np.sqrt(dp[:, 0] * dp[:, 0] + dp[:, 1] * dp[:, 1])  # segment lengths
     total = float(seg.sum())
     if len(pts) == 0:
         return Stamps(np.zeros((0, 2)), np.zeros(0), np.zeros(0))
     if total <= 1e-9:
         return Stamps(pts[:1].copy(), r_pts[:1].copy(), np.zeros(1))
     s = np.concatenate([[0.0], np.cumsum(seg)])
-    step = np.clip(params.spacing_fraction * max(float(np.median(r_pts)), 1e-6), params.min_spacing, params.max_spacing)
+    r_sorted, m = np.sort(r_pts), len(r_pts) // 2
+    median = float(r_sorted[m]) if len(r_pts) % 2 else float((r_sorted[m - 1] + r_sorted[m]) / 2)
+    step = min(max(params.spacing_fraction * max(median, 1e-6), params.min_spacing), params.max_spacing)
     n = max(2, int(np.ceil(total / step)) + 1)
     si = np.linspace(0.0, total, n)
     keep = np.concatenate([[True], seg > 0])  # np.interp needs increasing abscissae
     s_k, p_k, r_k = s[keep], pts[keep], r_pts[keep]
     c = np.column_stack([np.interp(si, s_k, p_k[:, 0]), np.interp(si, s_k, p_k[:, 1])])
     r = np.interp(si, s_k, r_k)
-    d = np.gradient(c, axis=0)
+    d = np.empty_like(c)  # np.gradient(c, axis=0), written out (it is slow on short arrays)
+    d[1:-1] = (c[2:] - c[:-2]) / 2.0
+    d[0], d[-1] = c[1] - c[0], c[-1] - c[-2]
     heading = np.arctan2(d[:, 1], d[:, 0])
     return Stamps(c, r, heading)
 
@@ -310,12 +317,134 @@ class Layer:
         return slice(self.r0, self.r1), slice(self.c0, self.c1)
 
 
-@lru_cache(maxsize=128)
-def _offsets(k: int) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
-    """Pixel offsets (x, y) of a (2k+1) x (2k+1) square around a stamp, flat, float32."""
-    o = np.arange(-k, k + 1, dtype=np.float32)
-    oy, ox = np.meshgrid(o, o, indexing="ij")
-    return ox.ravel(), oy.ravel()
+# Footprint templates. A stamp covers a pixel fully (1) deep inside its outline,
+# not at all far outside it, and partly only on a thin rim. For a bin of stamp
+# sizes, headings and sub-pixel centres the pixel offsets are sorted once into
+# "sure" (1 for every stamp of the bin), "rim" (computed exactly per stamp) and
+# "never" (dropped), with margins for float32 rounding. So the rendering is the
+# same as testing every pixel of every stamp's square, but only rims cost time.
+_R_STEP = 0.25  # px, size bins
+_H_BINS = 64  # heading bins
+_SUB = 2  # sub-pixel bins of the centre, per axis
+_SLACK = np.sqrt(0.5) / _SUB + 1e-3  # the largest shift of the centre within its sub-pixel bin
+_D_CLASS = (0.0, 1.5, 3.0, 6.0, 12.0, 24.0)  # distance classes of the angular windows
+
+
+class _Templates:
+    """The footprint templates of one brush, stored flat and looked up by bin number.
+
+    Per bin: runs ``[y, x0, x1)`` of sure pixels (columns of ``spans``), rim
+    pixels ``[x, y]`` (columns of ``rims``), both offsets from the stamp's
+    centre pixel, and the largest offset. Bins are built when first used.
+    """
+
+    def __init__(self, brush: Brush, rim: float) -> None:
+        self.rim = rim
+        self.table32 = brush._lut[1][:-1].astype(np.float32)  # the radii the renderer uses
+        self.table = self.table32.astype(np.float64)
+        self.isotropic = bool(self.table.min() == self.table.max())  # round: headings do not matter
+        self.t_min, self.t_max = self._windows()
+        self.spans, self.n_spans = np.zeros((3, 1024), dtype=np.int32), 0  # capacity doubles when full
+        self.rims, self.n_rims = np.zeros((2, 4096), dtype=np.int32), 0
+        self.index = np.zeros((0, 5), dtype=np.int64)  # span start, count, rim start, count, reach (-1: not built)
+        self._lock = threading.Lock()
+
+    def _windows(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Smallest and largest radius within an angular window around each LUT angle, per distance class.
+
+        The window covers half a heading bin, the turn of a pixel's direction by
+        the centre's shift (asin(slack / distance)) and two bins of rounding.
+        """
+        t, scale = self.table, _LUT_SIZE / (2 * np.pi)
+        lo, hi = [], []
+        for dc in _D_CLASS:
+            spread = np.arcsin(_SLACK / dc) if dc > _SLACK else np.pi
+            half = int(np.ceil((np.pi / _H_BINS + spread) * scale)) + 2
+            if 2 * half + 1 >= _LUT_SIZE:
+                lo.append(np.full(_LUT_SIZE, t.min()))
+                hi.append(np.full(_LUT_SIZE, t.max()))
+                continue
+            win = np.lib.stride_tricks.sliding_window_view(np.concatenate([t[-half:], t, t[:half]]), 2 * half + 1)
+            lo.append(win.min(axis=1))
+            hi.append(win.max(axis=1))
+        return np.array(lo), np.array(hi)
+
+    def lookup(self, key: NDArray[np.intp]) -> NDArray[np.int64]:
+        """The index rows of bins ``key``, building the missing templates."""
+        with self._lock:
+            if key.max() >= len(self.index):
+                grow = np.full((int(key.max()) + 1 - len(self.index), 5), -1, dtype=np.int64)
+                self.index = np.concatenate([self.index, grow])
+            for k in np.unique(key[self.index[key, 1] < 0]):
+                sp, rm, reach = self._build(int(k))
+                self.index[k] = self.n_spans, sp.shape[1], self.n_rims, rm.shape[1], reach
+                self.spans, self.n_spans = _append(self.spans, self.n_spans, sp)
+                self.rims, self.n_rims = _append(self.rims, self.n_rims, rm)
+            return self.index[key]
+
+    def _build(self, key: int) -> tuple[NDArray[np.int64], NDArray[np.int64], int]:
+        kr, rest = divmod(key, (_H_BINS + 1) * _SUB * _SUB)
+        kh, sub = divmod(rest, _SUB * _SUB)
+        r_lo, r_hi = kr * _R_STEP, (kr + 1) * _R_STEP
+        reach = int(np.ceil(r_hi * self.t_max.max() * (1 + 1e-6) + self.rim + 1.0)) + 1
+        dist, ang, dclass = _grid(reach, sub)
+        if kh == 0:  # any heading
+            t_min, t_max = self.table.min(), self.table.max()
+        else:
+            b = np.rint((ang - (kh - 0.5) * 2 * np.pi / _H_BINS) * (_LUT_SIZE / (2 * np.pi)))
+            b = b.astype(int) % _LUT_SIZE
+            t_min, t_max = self.t_min[dclass, b], self.t_max[dclass, b]
+        sure = dist + _SLACK <= t_min * r_lo * (1 - 1e-6) - self.rim - 1e-4
+        maybe = dist - _SLACK < t_max * r_hi * (1 + 1e-6) + self.rim + 1e-4
+        ry, rx = np.nonzero(maybe & ~sure)
+        # runs of sure pixels in each row: [y, x0, x1)
+        edge = np.diff(sure.view(np.int8), axis=1, prepend=0, append=0)
+        y, x0 = np.nonzero(edge == 1)
+        x1 = np.nonzero(edge == -1)[1]
+        return np.array([y, x0, x1]) - reach, np.array([rx, ry]) - reach, reach
+
+
+@lru_cache(maxsize=64)
+def _grid(reach: int, sub: int) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.intp]]:
+    """Distance, angle + pi and distance class of the offsets ``[-reach, reach]^2`` from a sub-pixel bin centre."""
+    cx, cy = (sub % _SUB + 0.5) / _SUB - 0.5, (sub // _SUB + 0.5) / _SUB - 0.5
+    o = np.arange(-reach, reach + 1)
+    gx, gy = o + cx, (o + cy)[:, None]
+    dist = np.hypot(gx, gy)
+    return dist, np.arctan2(gy, gx) + np.pi, np.searchsorted(_D_CLASS, dist, side="right") - 1
+
+
+def _append(buf: NDArray[np.int32], n: int, new: NDArray[np.int64]) -> tuple[NDArray[np.int32], int]:
+    """Write the columns ``new`` after the first ``n`` columns of ``buf``, doubling its capacity when full."""
+    m = n + new.shape[1]
+    if m > buf.shape[1]:
+        grown = np.zeros((buf.shape[0], max(2 * buf.shape[1], m)), dtype=buf.dtype)
+        grown[:, :n] = buf[:, :n]
+        buf = grown
+    buf[:, n:m] = new
+    return buf, m
+
+
+_TEMPLATES: dict[tuple[bytes, float], _Templates] = {}
+_TEMPLATES_MAX = 4_000_000  # rim pixels kept over all brushes (32 MB)
+
+
+def _templates(brush: Brush, rim: float) -> _Templates:
+    """The templates of a brush, shared by all brushes of the same outline (any rotation)."""
+    key = (brush._lut[1].astype(np.float32).tobytes(), rim)
+    t = _TEMPLATES.get(key)
+    if t is None:
+        if sum(v.n_rims for v in _TEMPLATES.values()) > _TEMPLATES_MAX:
+            _TEMPLATES.clear()  # bound the memory
+        t = _TEMPLATES[key] = _Templates(brush, rim)
+    return t
+
+
+def _ragged(start: NDArray[np.int64], count: NDArray[np.int64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """For ranges ``[start, start + count)``: the range number and the position of every element."""
+    owner = np.repeat(np.arange(len(count)), count)
+    pos = np.arange(int(count.sum())) + np.repeat(start - (np.cumsum(count) - count), count)
+    return owner, pos
 
 
 def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *, brush: Brush,
@@ -324,61 +453,80 @@ def stroke_layer(points: ArrayLike, widths: ArrayLike, shape: tuple[int, int], *
 
     Thesis chapter 5; ``points`` shape (N, 2) ``[x, y]``, ``widths`` shape (N,).
 
-    Vectorized: for each distinct stamp size, the pixel offsets of all stamps of
-    that size are evaluated at once. A pixel at distance ``d`` and angle ``phi``
-    (brush frame) from a stamp is covered by ``clip(rho(phi) r - d + 0.5, 0, 1)``
-    with anti-aliasing, by ``d <= rho(phi) r`` without.
+    A pixel at distance ``d`` and angle ``phi`` (brush frame) from a stamp is
+    covered by ``clip(rho(phi) r - d + 0.5, 0, 1)`` with anti-aliasing, by
+    ``d <= rho(phi) r`` without; the stroke is the maximum over its stamps.
+    Vectorized over all stamps at once; footprint templates (above) skip the
+    pixels whose value is known, so only the rims are computed.
     """
-    h, w = int(shape[0]), int(shape[1])
     st = stamps(points, widths, brush, params)
     ok = st.r > 0
-    if not np.any(ok):
+    return _paint(st.centers[ok], st.r[ok], st.heading[ok] + brush.rotation, shape, brush, antialias)
+
+
+def _paint(cen: NDArray[np.float64], rr: NDArray[np.float64], hd: NDArray[np.float64], shape: tuple[int, int],
+           brush: Brush, antialias: bool) -> Layer | None:
+    """Coverage of stamps (centres (M, 2), sizes r > 0 (M,), headings + rotation (M,)) in their window."""
+    if len(rr) == 0:
         return None
-    cen, rr, hd = st.centers[ok], st.r[ok], st.heading[ok] + brush.rotation
+    h, w = int(shape[0]), int(shape[1])
     half = np.ceil(rr * brush.extent + 0.5).astype(int)  # + 0.5: the anti-aliased rim
     icx, icy = np.rint(cen[:, 0]).astype(int), np.rint(cen[:, 1]).astype(int)
-    # the stroke's window in the image, and a local canvas padded so that no stamp needs clipping
+    # the stroke's window in the image
     c0, r0 = max(int((icx - half).min()), 0), max(int((icy - half).min()), 0)
     c1, r1 = min(int((icx + half).max()) + 1, w), min(int((icy + half).max()) + 1, h)
     if c1 <= c0 or r1 <= r0:
         return None
-    pad = int(half.max())
-    oc, orow = int((icx - half).min()) - pad, int((icy - half).min()) - pad  # canvas origin in the image
-    lw = int((icx + half).max()) + pad + 1 - oc
-    lh = int((icy + half).max()) + pad + 1 - orow
-    cov = np.zeros(lh * lw, dtype=np.float32)
-    base = (icy - orow) * lw + (icx - oc)  # flat canvas index of each stamp's centre pixel
     fx = (icx - cen[:, 0]).astype(np.float32)  # centre pixel minus the exact centre
     fy = (icy - cen[:, 1]).astype(np.float32)
-    round_brush = isinstance(brush, Round)
-    scale = np.float32(_LUT_SIZE / (2 * np.pi))
-    table = brush._lut[1].astype(np.float32)
-    for k in np.unique(half):
-        sel = np.flatnonzero(half == k)
-        ox, oy = _offsets(int(k))
-        off = (oy.astype(np.intp) * lw + ox.astype(np.intp))
-        dx = ox[None, :] + fx[sel, None]
-        dy = oy[None, :] + fy[sel, None]
-        d = np.hypot(dx, dy)
-        rk = rr[sel, None].astype(np.float32)
-        if round_brush:
-            bound = rk
-        else:
-            a = np.arctan2(dy, dx)
-            a -= hd[sel, None].astype(np.float32)
-            a *= scale
-            a += np.float32(_LUT_SIZE / 2)
-            bound = np.take(table[:-1], np.rint(a).astype(np.intp), mode="wrap")
-            bound *= rk
-        if antialias:
-            val = bound - d
-            val += np.float32(0.5)
-            np.clip(val, 0.0, 1.0, out=val)
-        else:
-            val = (d <= bound).astype(np.float32)
-        idx = base[sel, None] + off[None, :]
-        m = val > 0
-        np.maximum.at(cov, idx[m], val[m])
+    # every stamp's template: size bin, heading bin, sub-pixel bin
+    temps = _templates(brush, 0.5 if antialias else 0.0)
+    kr = np.floor(rr / _R_STEP).astype(int)
+    if temps.isotropic or not np.all(np.abs(hd) < 1e3):
+        kh = np.full(len(rr), 1 if temps.isotropic else 0)  # round, or absurd headings: one bin (0 = any)
+    else:
+        kh = np.floor(np.mod(hd, 2 * np.pi) * (_H_BINS / (2 * np.pi))).astype(int) % _H_BINS + 1
+    sub = np.minimum(np.floor((fx + 0.5) * _SUB), _SUB - 1) + _SUB * np.minimum(np.floor((fy + 0.5) * _SUB), _SUB - 1)
+    row = temps.lookup((kr * (_H_BINS + 1) + kh) * _SUB * _SUB + sub.astype(int))
+    # a local canvas padded so that no template needs clipping
+    pad = int(row[:, 4].max())
+    oc, orow = int(icx.min()) - pad, int(icy.min()) - pad  # canvas origin in the image
+    lw = int(icx.max()) + pad + 1 - oc
+    lh = int(icy.max()) + pad + 1 - orow
+    base = (icy - orow) * lw + (icx - oc)  # flat canvas index of each stamp's centre pixel
+    # sure pixels: 1 (runs marked by +1 / -1 and summed along the rows)
+    s, p = _ragged(row[:, 0], row[:, 1])
+    span_y, span_x0, span_x1 = temps.spans
+    at = base[s] + span_y[p] * lw
+    mark = np.bincount(at + span_x0[p], minlength=lh * lw + 1)
+    mark -= np.bincount(at + span_x1[p], minlength=lh * lw + 1)
+    cov = (np.cumsum(mark[:-1]) > 0).astype(np.float32)
+    # rim pixels not yet at 1: exactly as in the per-stamp formula
+    s, p = _ragged(row[:, 2], row[:, 3])
+    rim_x, rim_y = temps.rims
+    idx = base[s] + rim_y[p] * lw + rim_x[p]
+    keep = np.flatnonzero(cov[idx] < 1.0)
+    s, p, idx = s[keep], p[keep], idx[keep]
+    dx = rim_x[p].astype(np.float32) + fx[s]
+    dy = rim_y[p].astype(np.float32) + fy[s]
+    d = np.hypot(dx, dy)
+    rk = rr.astype(np.float32)[s]
+    if isinstance(brush, Round):
+        bound = rk
+    else:
+        a = np.arctan2(dy, dx)
+        a -= hd.astype(np.float32)[s]
+        a *= np.float32(_LUT_SIZE / (2 * np.pi))
+        a += np.float32(_LUT_SIZE / 2)
+        bound = np.take(temps.table32, np.rint(a).astype(np.intp), mode="wrap")
+        bound *= rk
+    if antialias:
+        val = bound - d
+        val += np.float32(0.5)
+        np.clip(val, 0.0, 1.0, out=val)
+        np.maximum.at(cov, idx, val)
+    else:
+        cov[idx[d <= bound]] = 1.0
     cov = cov.reshape(lh, lw)[r0 - orow: r1 - orow, c0 - oc: c1 - oc].astype(np.float64)
     return Layer(r0, r1, c0, c1, cov)
 
@@ -405,12 +553,19 @@ def coverage(strokes: Any, shape: tuple[int, int], *, brush: str | Brush = "drop
     if strokes is None or isinstance(strokes, (str, bytes)) or not hasattr(strokes, "__iter__"):
         raise InputError(f"strokes must be a list of Stroke (or of (N, 3) arrays), got {type(strokes).__name__}")
     out = np.zeros(shape)
-    for s in strokes:
-        pts, wid = _as_arrays(s)
-        layer = stroke_layer(pts, wid, shape, brush=b, antialias=antialias)
-        if layer is not None:
-            win = out[layer.window]
-            np.maximum(win, layer.coverage, out=win)
+    # all stamps of all strokes at once: the maximum over strokes of their maxima over stamps
+    parts = [stamps(*_as_arrays(s), b) for s in strokes]
+    if not parts:
+        return out
+    cen = np.concatenate([p.centers for p in parts])
+    rr = np.concatenate([p.r for p in parts])
+    hd = np.concatenate([p.heading for p in parts]) + b.rotation
+    half = np.ceil(rr * b.extent + 0.5)
+    x, y = np.rint(cen[:, 0]), np.rint(cen[:, 1])
+    ok = (rr > 0) & (x + half >= 0) & (x - half < shape[1]) & (y + half >= 0) & (y - half < shape[0])  # touch the image
+    layer = _paint(cen[ok], rr[ok], hd[ok], shape, b, antialias)
+    if layer is not None:
+        out[layer.window] = layer.coverage
     return out
 
 

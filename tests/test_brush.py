@@ -4,7 +4,18 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from callitools.brush import RENDER, Droplet, Ellipse, Round, droplet_xy, get_brush, render, stamps, stroke_layer
+from callitools.brush import (
+    RENDER,
+    Droplet,
+    Ellipse,
+    Round,
+    coverage,
+    droplet_xy,
+    get_brush,
+    render,
+    stamps,
+    stroke_layer,
+)
 from callitools.errors import InputError
 from callitools.strokes import Stroke
 
@@ -156,3 +167,57 @@ def test_render_bad_inputs_are_input_errors():
     with pytest.raises(InputError, match="Mpx"):
         render([s], (100_000, 100_000))  # refused before allocating 75 GB
     assert np.array_equal(render(s, (64, 64)), render([s], (64, 64)))  # one stroke is a drawing too
+
+
+def _reference_coverage(points, widths, shape, brush, antialias):
+    """The renderer's definition, one stamp at a time: every pixel of the stamp's square."""
+    st_ = stamps(points, widths, brush)
+    h, w = shape
+    pad = 64
+    out = np.zeros((h + 2 * pad, w + 2 * pad), dtype=np.float32)
+    table = brush._lut[1].astype(np.float32)[:-1]
+    for (cx, cy), r, hd in zip(st_.centers, st_.r, st_.heading + brush.rotation):
+        k, icx, icy = int(np.ceil(r * brush.extent + 0.5)), int(np.rint(cx)), int(np.rint(cy))
+        if r <= 0 or not (-pad + k <= icx < w + pad - k and -pad + k <= icy < h + pad - k):
+            continue
+        oy, ox = (v.ravel() for v in np.meshgrid(*(2 * [np.arange(-k, k + 1, dtype=np.float32)]), indexing="ij"))
+        dx, dy = ox + np.float32(icx - cx), oy + np.float32(icy - cy)
+        d, r32 = np.hypot(dx, dy), np.float32(r)
+        if isinstance(brush, Round):
+            bound = np.full_like(d, r32)
+        else:
+            a = (np.arctan2(dy, dx) - np.float32(hd)) * np.float32(720 / (2 * np.pi)) + np.float32(360)
+            bound = np.take(table, np.rint(a).astype(np.intp), mode="wrap") * r32
+        val = np.clip(bound - d + np.float32(0.5), 0, 1) if antialias else (d <= bound).astype(np.float32)
+        win = out[icy - k + pad: icy + k + 1 + pad, icx - k + pad: icx + k + 1 + pad]
+        np.maximum(win, val.reshape(win.shape), out=win)
+    return out[pad: pad + h, pad: pad + w].astype(np.float64)
+
+
+class _Plain(Droplet):
+    """An unhashable brush subclass (templates are keyed by the outline, not the brush)."""
+
+    __hash__ = None
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000), which=st.integers(0, 5), antialias=st.booleans())
+def test_renderer_equals_its_per_stamp_definition(seed, which, antialias):
+    """The template renderer skips pixels it knows: the result is bit-identical to testing them all."""
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(2, 30))
+    pts = 48 + np.cumsum(rng.normal(0, 4, (n, 2)), axis=0)
+    wid = rng.uniform(0.5, 24.0) * rng.uniform(0.3, 1.0, n)
+    brush = [Droplet(), Droplet(shape=0.4, rotation=0.7), Round(), Ellipse(aspect=3.0), Ellipse(rotation=-2.0),
+             _Plain(shape=0.8)][which]
+    layer = stroke_layer(pts, wid, (96, 96), brush=brush, antialias=antialias)
+    full = np.zeros((96, 96))
+    if layer is not None:
+        full[layer.window] = layer.coverage
+    ref = _reference_coverage(pts, wid, (96, 96), brush, antialias)
+    np.testing.assert_array_equal(full, ref)
+    # a drawing (all strokes' stamps at once) is the maximum of its strokes, also partly off the image
+    pts2 = pts + rng.uniform(-60, 60, 2)
+    both = coverage([np.column_stack([pts, wid]), np.column_stack([pts2, wid])], (96, 96), brush=brush,
+                    antialias=antialias)
+    np.testing.assert_array_equal(both, np.maximum(ref, _reference_coverage(pts2, wid, (96, 96), brush, antialias)))
