@@ -1,5 +1,4 @@
 """Every notebook runs top to bottom (the notebooks are part of the product)."""
-import os
 from pathlib import Path
 
 import pytest
@@ -23,5 +22,6 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
     client = nbclient.NotebookClient(
         nb, km=km, timeout=300, startup_timeout=120, resources={"metadata": {"path": str(path.parent)}}
     )
-    client.execute()
-    assert os.path.exists(path)
+    client.execute()  # raises CellExecutionError on the first failing cell
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    assert code and all(c.get("execution_count") for c in code), "every code cell ran"
