@@ -71,7 +71,6 @@ def _reproduce_and_report(image, out_dir, args: argparse.Namespace, label: str) 
     import time
 
     from ._io import prepare_output_dir
-    from .errors import CallitoolsError
     from .reproduction import reproduce, write_report
 
     if args.iterations < 0:
@@ -81,14 +80,9 @@ def _reproduce_and_report(image, out_dir, args: argparse.Namespace, label: str) 
     t0 = time.perf_counter()
     _progress(f"callitools: {label}: extracting strokes, drawing with the {args.brush} brush, "
               f"learning for {args.iterations} iterations")
-    try:
-        rep = reproduce(image, iterations=args.iterations, seed=args.seed, brush=args.brush,
-                        script=args.script, progress=_progress_bar("learning"))
-        written = write_report(rep, out, note=lambda m: _progress(f"  note: {m}"))
-    except (CallitoolsError, ValueError, OSError):
-        raise
-    except Exception as exc:  # one line for the user, never a traceback
-        raise CallitoolsError(f"{label} failed: {exc.__class__.__name__}: {exc}") from exc
+    rep = reproduce(image, iterations=args.iterations, seed=args.seed, brush=args.brush,
+                    script=args.script, progress=_progress_bar("learning"))
+    written = write_report(rep, out, note=lambda m: _progress(f"  note: {m}"))
     b, a = rep.before, rep.after
     print(f"{len(rep.strokes)} strokes; correlation {b['correlation']:.3f} -> {a['correlation']:.3f}, "
           f"IoU {b['iou']:.3f} -> {a['iou']:.3f} after {args.iterations} iterations "
@@ -113,19 +107,14 @@ def _cmd_draw(args: argparse.Namespace) -> int:
     from PIL import Image
 
     from ._io import check_new_file
-    from .errors import CallitoolsError, InputError
+    from .errors import InputError
     from .reproduction import reproduce, save_image
 
     out = Path(args.out) if args.out else Path(args.image).with_name(Path(args.image).stem + "-drawn.png")
     check_new_file(out, force=args.force)
     if out.suffix.lower() not in Image.registered_extensions():
         raise InputError(f"--out {out}: give an image file name, e.g. ending in .png or .jpg")
-    try:
-        rep = reproduce(args.image, iterations=0, seed=args.seed, brush=args.brush, script=args.script)
-    except (CallitoolsError, ValueError, OSError):
-        raise
-    except Exception as exc:
-        raise CallitoolsError(f"drawing {args.image} failed: {exc.__class__.__name__}: {exc}") from exc
+    rep = reproduce(args.image, iterations=0, seed=args.seed, brush=args.brush, script=args.script)
     save_image(rep.rendered, out)
     print(f"{len(rep.strokes)} strokes drawn with the {rep.brush} brush; correlation {rep.after['correlation']:.3f}, "
           f"IoU {rep.after['iou']:.3f}")
