@@ -534,7 +534,12 @@ def test_drawn_strokes_always_load(seed, n, width):
 
     ink = binary_dilation(ink, np.ones((width, width), bool))
     char = load_character(np.where(ink, 0, 255).astype(np.uint8))
-    assert iou(char.ink, ink) > 0.99
+    # nothing drawn is lost; pixels are added only where pinhole filling closes a hole of the drawing
+    # (crossing thin lines enclose tiny paper islands, which is what fill_holes is for)
+    from scipy.ndimage import binary_fill_holes
+
+    assert not (ink & ~char.ink).any()
+    assert not (char.ink & ~binary_fill_holes(ink)).any()
     assert n_components(char.skeleton) == n_components(ink)
     assert (char.skeleton <= char.ink).all()
 
