@@ -8,10 +8,25 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable, Iterable
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
 CHAPTERS = ("ch2", "ch3_image", "ch3", "ch3_default", "ch4", "ch5", "ch5_robot")
+
+
+@lru_cache(maxsize=16)
+def sample_extraction(name: str, method: str = "default") -> Any:
+    """The :class:`~callitools.extract.Extraction` of a bundled sample, seed 0, cached.
+
+    The default method uses the Korean stroke order (the samples are Hangul). Every
+    figure of one run shares the result, so each character is extracted once.
+    """
+    from ..extract import extract
+    from ..samples import load_sample
+
+    order = {"script": "hangul"} if method == "default" else {}
+    return extract(load_sample(name), method=method, random_state=0, **order)
 
 
 def registry() -> dict[str, Callable[[], Any]]:

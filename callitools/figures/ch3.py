@@ -6,19 +6,16 @@ the thesis shows a two-stroke character there.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Any
 
 MIXTURE_SAMPLE = "가"
 RETRIEVAL_SAMPLE = "이"
 
 
-@lru_cache(maxsize=4)
 def _run(name: str) -> Any:
-    from ..extract import extract
-    from ..samples import load_sample
+    from . import sample_extraction
 
-    return extract(load_sample(name), method="thesis", random_state=0)
+    return sample_extraction(name, "thesis")
 
 
 def _figure(ncols: int = 1, size: float = 4.0) -> tuple[Any, Any]:

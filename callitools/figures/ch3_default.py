@@ -7,19 +7,15 @@ of the default method beside those of the thesis method on the same character.
 """
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Any
 
 SAMPLE = "영"
 
 
-@lru_cache(maxsize=4)
 def _run(name: str, method: str) -> Any:
-    from ..extract import extract
-    from ..samples import load_sample
+    from . import sample_extraction
 
-    order = {"script": "hangul"} if method == "default" else {}
-    return extract(load_sample(name), method=method, random_state=0, **order)
+    return sample_extraction(name, method)
 
 
 def _figure(ncols: int, size: float = 4.0) -> tuple[Any, Any]:

@@ -5,10 +5,10 @@ from typing import Any
 
 
 def _demo_extraction() -> Any:
-    from ..extract import extract
-    from ..samples import DEFAULT_SAMPLE, load_sample
+    from ..samples import DEFAULT_SAMPLE
+    from . import sample_extraction
 
-    return extract(load_sample(DEFAULT_SAMPLE), method="default", random_state=0, script="hangul")
+    return sample_extraction(DEFAULT_SAMPLE)
 
 
 def fig4_1_thickness() -> Any:

@@ -53,14 +53,14 @@ def fig5_1_droplet_drawings() -> Any:
     import matplotlib.pyplot as plt
 
     from ..brush import render
-    from ..extract import extract
-    from ..samples import SAMPLES, load_sample
+    from ..samples import SAMPLES
     from ..thickness import with_thickness
+    from . import sample_extraction
 
     names = SAMPLES[:5]
     fig, axes = plt.subplots(2, len(names), figsize=(2.4 * len(names), 5.2))
     for k, name in enumerate(names):
-        ex = extract(load_sample(name), method="default", random_state=0, script="hangul")
+        ex = sample_extraction(name)
         strokes = with_thickness(ex.strokes, ex.character.thickness)
         axes[0, k].imshow(ex.character.gray, cmap="gray", vmin=0, vmax=1)
         axes[0, k].set_title(_roman(name))

@@ -5,21 +5,12 @@ from typing import Any
 
 
 def _character() -> tuple[list, tuple[int, int]]:
-    """The bundled sample's strokes (synthetic strokes if the extractor is unavailable)."""
-    import numpy as np
+    """The bundled sample's strokes and image shape."""
+    from ..samples import DEFAULT_SAMPLE
+    from . import sample_extraction
 
-    try:
-        from ..extract import extract
-        from ..samples import DEFAULT_SAMPLE, sample_path
-
-        ex = extract(sample_path(DEFAULT_SAMPLE), script="hangul")
-        return ex.strokes, ex.character.shape
-    except Exception:  # noqa: BLE001 - the figure must draw without the extractor
-        from ..strokes import Stroke
-
-        t = np.linspace(0, 1, 60)
-        return [Stroke.from_points(np.column_stack([40 + 170 * t, 60 + 10 * t]), 12.0),
-                Stroke.from_points(np.column_stack([128 + 5 * t, 70 + 150 * t]), 14 - 8 * t)], (256, 256)
+    ex = sample_extraction(DEFAULT_SAMPLE)
+    return ex.strokes, ex.character.shape
 
 
 def fig5_robot_writing() -> Any:
@@ -83,12 +74,12 @@ def fig5_7_image_to_robot() -> Any:
 
     from .._plot import image_axes
     from ..brush import render
-    from ..extract import extract
     from ..robot import load_robot, plan_writing, plot_arm
-    from ..samples import DEFAULT_SAMPLE, sample_path
+    from ..samples import DEFAULT_SAMPLE
     from ..strokes import plot_strokes
+    from . import sample_extraction
 
-    ex = extract(sample_path(DEFAULT_SAMPLE), script="hangul")
+    ex = sample_extraction(DEFAULT_SAMPLE)
     robot = load_robot("kuka_lwr4")
     plan = plan_writing(ex.strokes, robot, image_shape=ex.character.shape)
     fig = plt.figure(figsize=(13, 3.6))
